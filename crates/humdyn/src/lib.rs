@@ -29,6 +29,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod algorithms;
+pub mod contact;
 mod data;
 mod error;
 pub mod human;

@@ -25,7 +25,7 @@ mod crba;
 mod energy;
 mod external;
 mod jacobian;
-mod kinematics;
+pub(crate) mod kinematics;
 mod limits;
 mod nle;
 mod passive;

@@ -598,9 +598,13 @@ impl<'m> BodyCoordinates<'m> {
     /// would never signal its crossing.
     pub(crate) fn handle_event(&mut self, hit: &crate::integrate::EventHit, x: &mut [f64], u: &mut [f64]) -> Handled {
         let n = self.nbodies();
-        let mut handled = Handled { limit: hit.index >= n, reparameterizations: 0 };
-        if handled.limit {
-            self.forces.limit_event(hit.index - n, hit.direction);
+        let mut handled = Handled { limit: false, reparameterizations: 0, contacts: vec![] };
+        if hit.index >= n {
+            if self.kinematics(x, u).is_ok() {
+                self.reduced();
+            }
+            let e = self.forces.event(self.model, hit.index - n, hit.direction, &self.q, &self.v);
+            (handled.limit, handled.contacts) = (e.limit, e.contacts);
         } else {
             self.reparameterize(hit.index, x, u);
             handled.reparameterizations += 1;
@@ -637,7 +641,7 @@ impl<'m> BodyCoordinates<'m> {
         }
         if g.len() > n && self.kinematics(x, u).is_ok() {
             self.reduced();
-            self.forces.events(self.model, &self.q, &mut g[n..]);
+            self.forces.events(self.model, &self.q, &self.v, &mut g[n..]);
         }
     }
 

@@ -1,7 +1,7 @@
 //! Applied joint forces: none, a time table (linear between its rows, held
 //! beyond its ends), or a user function of `(t, q, v)`.
 
-use crate::model::Model;
+use crate::model::{JointType, Model};
 
 /// A user function `f(t, q, v, tau)` adding generalized forces into `tau`
 /// (nv, native layout).
@@ -37,6 +37,39 @@ impl Actuation {
             Actuation::Table(table) => table.add_into(t, tau),
             Actuation::Function(f) => f(t, q, v, tau),
         }
+    }
+
+    /// A posture controller: joint-space PD holding the configuration
+    /// `q_ref` (nq), `τ = −K (q ⊖ q_ref) − D v` with stiffness `K`
+    /// (N·m/rad) and damping `D` (N·m·s/rad) on every rotational dof of
+    /// every joint but free joints (the floating root); the translations
+    /// of spring joints keep their own springs. `q ⊖ q_ref` is each
+    /// joint's `difference` (the rotation vector for quaternions).
+    pub fn hold_pose(model: &Model, q_ref: Vec<f64>, stiffness: f64, damping: f64) -> Self {
+        let mut held = vec![]; // (body, idx_q, idx_v, nq, rotational nv)
+        for i in 1..model.nbodies() {
+            let kind = model.joint(i).kind();
+            let nv_rot = match kind {
+                JointType::Free | JointType::Fixed | JointType::Prismatic { .. } => 0,
+                JointType::Spring6 => 3,
+                _ => kind.nv(),
+            };
+            if nv_rot > 0 {
+                held.push((i, model.idx_q(i), model.idx_v(i), kind.nq(), nv_rot));
+            }
+        }
+        let model = model.clone();
+        let mut diff = [0.0; 6];
+        Actuation::Function(Box::new(move |_t, q, v, tau| {
+            for &(i, iq, iv, nq, nr) in &held {
+                let kind = model.joint(i).kind();
+                let nv = kind.nv();
+                kind.difference(&q_ref[iq..iq + nq], &q[iq..iq + nq], &mut diff[..nv]);
+                for k in 0..nr {
+                    tau[iv + k] -= stiffness * diff[k] + damping * v[iv + k];
+                }
+            }
+        }))
     }
 
     /// Times at which the forces' derivative jumps (a table's rows): the

@@ -1,7 +1,7 @@
 //! The joint-space force model both formulations share: joint springs
-//! and damping (paper 001's soft tissue), joint limits, and the applied
-//! forces, as generalized forces `τ(t, q, v)` (nv) of the reduced
-//! coordinates. The body-coordinate formulation recovers `(q, v)` from its
+//! and damping (paper 001's soft tissue), joint limits, the applied
+//! forces and the compliant contacts' reactions (`Σ J_iᵀ φ_i`), as
+//! generalized forces `τ(t, q, v)` (nv) of the reduced coordinates. The body-coordinate formulation recovers `(q, v)` from its
 //! own coordinates and applies the same `τ` as joint wrenches, so both see
 //! one force model.
 
@@ -9,6 +9,7 @@ use super::actuation::Actuation;
 use crate::algorithms::{
     JointLimits, LimitLaw, engaged_bounds, limit_count, limit_distances, passive_forces, spring_potential_energy,
 };
+use crate::contact::{Contacts, StatusChange};
 use crate::integrate::SystemError;
 use crate::model::Model;
 
@@ -21,6 +22,8 @@ pub struct JointForces {
     pub limits: Option<JointLimits>,
     /// The applied forces.
     pub actuation: Actuation,
+    /// The contacts with the environment, if any.
+    pub contacts: Option<Contacts>,
     /// Per finite bound, whether it acts (see [`JointLimits::forces`]).
     engaged: Vec<bool>,
     zero_v: Vec<f64>,
@@ -34,6 +37,7 @@ impl JointForces {
             damping: true,
             limits: Some(JointLimits::new(model, LimitLaw::default())),
             actuation: Actuation::None,
+            contacts: None,
             engaged: vec![],
             zero_v: vec![0.0; model.nv()],
         }
@@ -65,43 +69,81 @@ impl JointForces {
             l.forces(model, q, v, &self.engaged, tau);
         }
         self.actuation.apply(t, q, v, tau);
+        if let Some(c) = &mut self.contacts {
+            c.add_forces(model, q, v, tau);
+        }
         if let Some(k) = tau.iter().position(|x| !x.is_finite()) {
             return Err(SystemError::Illegal(format!("joint force {k} is {} at t = {t} s", tau[k])));
         }
         Ok(())
     }
 
-    /// Energy stored in the joint springs and limit springs at `q`, J.
-    pub fn elastic_energy(&self, model: &Model, q: &[f64]) -> f64 {
+    /// Energy stored in the joint springs, limit springs and compliant
+    /// contacts at `q`, J.
+    pub fn elastic_energy(&mut self, model: &Model, q: &[f64]) -> f64 {
         let springs = spring_potential_energy(model, q).unwrap_or(f64::NAN);
-        springs + self.limits.as_ref().map(|l| l.energy(model, q, &self.engaged)).unwrap_or(0.0)
+        let limits = self.limits.as_ref().map(|l| l.energy(model, q, &self.engaged)).unwrap_or(0.0);
+        springs + limits + self.contacts.as_mut().map_or(0.0, |c| c.elastic_energy(model, q))
     }
 
-    /// Engages the bounds that `q` is beyond (at the start of a run).
-    pub fn engage(&mut self, model: &Model, q: &[f64]) {
+    /// Engages the bounds that `q` is beyond and closes the contacts that
+    /// touch (at the start of a run).
+    pub fn engage(&mut self, model: &Model, q: &[f64], v: &[f64]) {
         self.engaged = if self.limits.is_some() { engaged_bounds(model, q) } else { vec![] };
-    }
-
-    /// Handles the event of bound `index` (in the order of
-    /// [`Self::events`]): crossing it going out (`direction < 0`) engages
-    /// it, coming back releases it.
-    pub fn limit_event(&mut self, index: usize, direction: i8) {
-        if let Some(e) = self.engaged.get_mut(index) {
-            *e = direction < 0;
+        if let Some(c) = &mut self.contacts {
+            c.engage(model, q, v);
         }
     }
 
-    /// Number of event functions: one per finite joint bound when limits
-    /// are enforced.
-    pub fn event_count(&self, model: &Model) -> usize {
+    /// Number of joint-limit event functions (they come first in
+    /// [`Self::events`]).
+    fn limit_events(&self, model: &Model) -> usize {
         if self.limits.is_some() { limit_count(model) } else { 0 }
     }
 
+    /// Handles the root of event `index` (in the order of
+    /// [`Self::events`]) crossed in `direction` at `(q, v)`: a joint bound
+    /// crossed going out (`direction < 0`) is engaged, coming back
+    /// released; a contact changes status (see [`Contacts::handle_event`]).
+    pub fn event(&mut self, model: &Model, index: usize, direction: i8, q: &[f64], v: &[f64]) -> ForceEvent {
+        let nl = self.limit_events(model);
+        if index < nl {
+            if let Some(e) = self.engaged.get_mut(index) {
+                *e = direction < 0;
+            }
+            return ForceEvent { limit: true, contacts: vec![] };
+        }
+        let contacts = match &mut self.contacts {
+            Some(c) if direction < 0 => c.handle_event(model, index - nl, q, v),
+            _ => vec![],
+        };
+        ForceEvent { limit: false, contacts }
+    }
+
+    /// Number of event functions: one per finite joint bound when limits
+    /// are enforced, then the contacts'.
+    pub fn event_count(&self, model: &Model) -> usize {
+        self.limit_events(model) + self.contacts.as_ref().map_or(0, Contacts::event_count)
+    }
+
     /// The event functions: distances to the joint bounds (positive
-    /// inside).
-    pub fn events(&self, model: &Model, q: &[f64], g: &mut [f64]) {
-        if self.limits.is_some() && !g.is_empty() {
-            limit_distances(model, q, g);
+    /// inside), then the contacts' ([`Contacts::events`]).
+    pub fn events(&mut self, model: &Model, q: &[f64], v: &[f64], g: &mut [f64]) {
+        let nl = self.limit_events(model);
+        if nl > 0 && !g.is_empty() {
+            limit_distances(model, q, &mut g[..nl]);
+        }
+        if let Some(c) = &mut self.contacts {
+            c.events(model, q, v, &mut g[nl..]);
         }
     }
+}
+
+/// What an event of the force model changed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForceEvent {
+    /// A joint bound was engaged or released.
+    pub limit: bool,
+    /// The contacts that changed status.
+    pub contacts: Vec<StatusChange>,
 }

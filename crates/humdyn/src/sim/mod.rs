@@ -22,7 +22,9 @@ mod reduced;
 mod run;
 
 pub use actuation::{Actuation, ActuationFn, TableError, TorqueTable};
-pub use forces::JointForces;
+pub use forces::{ForceEvent, JointForces};
 pub use recorder::Recording;
 pub use reduced::ReducedSystem;
-pub use run::{Formulation, Handled, IntegratorKind, Outcome, Progress, Settings, SimError, Simulated, simulate};
+pub use run::{
+    ContactEvent, Formulation, Handled, IntegratorKind, Outcome, Progress, Settings, SimError, Simulated, simulate,
+};

@@ -5,7 +5,9 @@
 use super::forces::JointForces;
 use crate::Data;
 use crate::algorithms::{forward_kinematics_vel, gravitational_potential_energy, kinetic_energy};
+use crate::contact::{Contacts, Environment};
 use crate::model::Model;
+use nalgebra::Vector3;
 
 /// The suffix of velocity columns.
 pub const SPEED: &str = "_speed";
@@ -23,6 +25,14 @@ pub const SPEED: &str = "_speed";
 /// rad/s), and every body's mass-centre world position as
 /// `<body>_com_x`, `<body>_com_y`, `<body>_com_z`, and the whole body's
 /// as `com_x`, `com_y`, `com_z` (m).
+///
+/// With contacts: per contact group (`foot_r`, `foot_l` ...) the reaction
+/// of its surface as `grf_<group>_x|y|z` (N, world), the centre of
+/// pressure on that surface `cop_<group>_x|y|z` (m, world; NaN while the
+/// group transmits no normal force) and the free moment about the
+/// surface normal `free_moment_<group>` (N·m); per contact its status
+/// `contact_<name>` (0 open, 1 sticking, 2 slipping); and
+/// `max_penetration`, the deepest penetration over all contacts (m).
 #[derive(Clone, Debug)]
 pub struct Recording {
     columns: Vec<String>,
@@ -30,8 +40,8 @@ pub struct Recording {
 }
 
 impl Recording {
-    /// The columns for `model`.
-    pub fn new(model: &Model) -> Self {
+    /// The columns for `model` with the contacts of `env`.
+    pub fn new(model: &Model, env: Option<&Environment>) -> Self {
         let mut columns: Vec<String> =
             ["time", "kinetic_energy", "potential_energy", "total_energy", "constraint_drift"]
                 .map(String::from)
@@ -44,6 +54,16 @@ impl Recording {
             }
         }
         columns.extend(["com_x", "com_y", "com_z"].map(String::from));
+        if let Some(env) = env {
+            for g in env.groups() {
+                for q in ["grf", "cop"] {
+                    columns.extend(["x", "y", "z"].map(|a| format!("{q}_{g}_{a}")));
+                }
+                columns.push(format!("free_moment_{g}"));
+            }
+            columns.extend(env.contacts.iter().map(|c| format!("contact_{}", c.name)));
+            columns.push("max_penetration".into());
+        }
         Recording { columns, values: vec![] }
     }
 
@@ -107,14 +127,17 @@ pub(crate) struct Recorder {
 }
 
 impl Recorder {
-    pub(crate) fn new(model: &Model) -> Self {
-        let recording = Recording::new(model);
+    pub(crate) fn new(model: &Model, forces: &JointForces) -> Self {
+        let recording = Recording::new(model, forces.contacts.as_ref().map(Contacts::environment));
         let n = recording.columns.len();
         Recorder { recording, data: model.data(), row: vec![0.0; n] }
     }
 
     /// Appends the sample at `t` of the reduced state `(q, v)`.
-    pub(crate) fn record(&mut self, model: &Model, forces: &JointForces, t: f64, q: &[f64], v: &[f64], drift: f64) {
+    pub(crate) fn record(&mut self, model: &Model, forces: &mut JointForces, t: f64, q: &[f64], v: &[f64], drift: f64) {
+        if let Some(c) = &mut forces.contacts {
+            c.evaluate(model, q, v);
+        }
         let d = &mut self.data;
         let kinetic = kinetic_energy(model, d, q, v).unwrap_or(f64::NAN);
         let potential =
@@ -126,7 +149,7 @@ impl Recorder {
         r[5..5 + nq].copy_from_slice(q);
         r[5 + nq..5 + nq + nv].copy_from_slice(v);
         let mut c = 5 + nq + nv;
-        let mut com = nalgebra::Vector3::zeros();
+        let mut com = Vector3::zeros();
         for b in 1..model.nbodies() {
             let p = d.com_position(b);
             com += p * model.inertias()[b].mass();
@@ -135,6 +158,49 @@ impl Recorder {
         }
         com /= model.total_mass();
         r[c..c + 3].copy_from_slice(com.as_slice());
+        c += 3;
+        if let Some(contacts) = &forces.contacts {
+            contact_columns(contacts, &mut r[c..]);
+        }
         self.recording.values.extend_from_slice(r);
     }
+}
+
+/// The contact columns of [`Recording`] from the contacts' reactions.
+fn contact_columns(contacts: &Contacts, r: &mut [f64]) {
+    let env = contacts.environment();
+    let mut c = 0;
+    for g in env.groups() {
+        let mut force = Vector3::zeros();
+        let mut moment = Vector3::zeros();
+        let mut plane: Option<(Vector3<f64>, Vector3<f64>)> = None;
+        for (k, rc) in contacts.reactions().iter().enumerate() {
+            if env.contacts[k].group.as_deref() != Some(g.as_str()) {
+                continue;
+            }
+            let p0 = *plane.get_or_insert((rc.touch.point, rc.touch.normal));
+            force += rc.force;
+            moment += (rc.touch.point - p0.0).cross(&rc.force);
+        }
+        // the centre of pressure on the plane through the first contact
+        // point with its normal: ρ = (n × M)/(n · F), free moment (M − ρ × F) · n
+        let (cop, free) = match plane {
+            Some((p0, n)) if force.dot(&n).abs() > 1e-9 => {
+                let rho = n.cross(&moment) / n.dot(&force);
+                (p0 + rho, (moment - rho.cross(&force)).dot(&n))
+            }
+            _ => (Vector3::repeat(f64::NAN), 0.0),
+        };
+        r[c..c + 3].copy_from_slice(force.as_slice());
+        r[c + 3..c + 6].copy_from_slice(cop.as_slice());
+        r[c + 6] = free;
+        c += 7;
+    }
+    let mut deepest: f64 = 0.0;
+    for (s, rc) in contacts.status().iter().zip(contacts.reactions()) {
+        r[c] = s.code() as f64;
+        deepest = deepest.max(rc.touch.depth);
+        c += 1;
+    }
+    r[c] = deepest;
 }

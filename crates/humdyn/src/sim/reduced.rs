@@ -98,7 +98,7 @@ impl MechanicalSystem for ReducedSystem<'_> {
         self.forces.event_count(self.model)
     }
 
-    fn events(&mut self, _t: f64, q: &[f64], _v: &[f64], g: &mut [f64]) {
-        self.forces.events(self.model, q, g)
+    fn events(&mut self, _t: f64, q: &[f64], v: &[f64], g: &mut [f64]) {
+        self.forces.events(self.model, q, v, g)
     }
 }

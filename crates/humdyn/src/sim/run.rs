@@ -7,6 +7,7 @@
 use super::forces::JointForces;
 use super::recorder::{Recorder, Recording};
 use super::reduced::ReducedSystem;
+use crate::contact::{ContactStatus, StatusChange};
 use crate::integrate::{
     Bdf, BdfOptions, Dopri5, Dopri5Options, EventHit, Explicit, IntegrateError, Integrator, Mechanical,
     SemiImplicitEuler, Stats, Tolerances,
@@ -151,6 +152,28 @@ pub enum SimError {
     /// The model cannot be written in body coordinates.
     #[error(transparent)]
     Body(#[from] crate::maximal::BodyError),
+    /// A contact penetrated its surface beyond the environment's bound.
+    #[error(
+        "the simulation stopped at t = {t} s: contact `{contact}` is {depth:.4} m deep in its surface, beyond the bound of {bound} m (contact point ({:.4}, {:.4}, {:.4}) m moving at ({:.4}, {:.4}, {:.4}) m/s); a stiffer contact law, a smaller tolerance or a larger bound may help",
+        point[0], point[1], point[2], velocity[0], velocity[1], velocity[2]
+    )]
+    Penetration {
+        /// The contact.
+        contact: String,
+        /// Time, s.
+        t: f64,
+        /// Its depth, m.
+        depth: f64,
+        /// The bound, m.
+        bound: f64,
+        /// The contact point, world, m.
+        point: [f64; 3],
+        /// Its velocity relative to the surface, world, m/s.
+        velocity: [f64; 3],
+    },
+    /// The environment is inconsistent with the model or the formulation.
+    #[error("invalid environment: {0}")]
+    Environment(String),
     /// The integrator failed.
     #[error("the simulation stopped at t = {t} s: {error}")]
     Integration {
@@ -182,15 +205,32 @@ pub struct Outcome {
     /// Re-parameterisations of body orientations (at their events, and of
     /// every body found past the threshold at a restart).
     pub reparameterizations: u64,
+    /// Every contact status change, in time order.
+    pub contact_events: Vec<ContactEvent>,
+}
+
+/// A contact status change over a run (the chains' opening and closing).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactEvent {
+    /// Time, s.
+    pub t: f64,
+    /// The contact's name.
+    pub contact: String,
+    /// Its status before.
+    pub from: ContactStatus,
+    /// Its status after.
+    pub to: ContactStatus,
 }
 
 /// What handling one event did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Handled {
     /// A joint bound was engaged or released.
     pub limit: bool,
     /// Bodies re-parameterised (body coordinates).
     pub reparameterizations: usize,
+    /// The contacts that changed status.
+    pub contacts: Vec<StatusChange>,
 }
 
 /// A system the driver can simulate: it turns its state vector into the
@@ -209,8 +249,8 @@ pub trait Simulated {
     /// The reduced state of `y` into `(q, v)`; returns the constraint drift.
     fn reduced(&mut self, y: &[f64], q: &mut [f64], v: &mut [f64]) -> f64;
     /// Handles an event at `hit.t` with state `y` (which it may change):
-    /// re-parameterisations and a joint bound engaged or released (see
-    /// [`JointForces::limit_event`]).
+    /// re-parameterisations, a joint bound engaged or released, a contact
+    /// changing status (see [`JointForces::event`]).
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError>;
 }
 
@@ -276,9 +316,11 @@ impl Simulated for ReducedSystem<'_> {
         let _ = self.model().normalize(q);
         0.0
     }
-    fn event(&mut self, hit: &EventHit, _y: &mut [f64]) -> Result<Handled, SimError> {
-        self.forces.limit_event(hit.index, hit.direction);
-        Ok(Handled { limit: true, reparameterizations: 0 })
+    fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
+        let nq = self.model().nq();
+        let (q, v) = y.split_at(nq);
+        let e = self.forces.event(self.model(), hit.index, hit.direction, q, v);
+        Ok(Handled { limit: e.limit, reparameterizations: 0, contacts: e.contacts })
     }
 }
 
@@ -379,7 +421,7 @@ impl Sampler {
     fn record<S: Simulated>(&mut self, sys: &mut S, model: &Model, t: f64) {
         let drift = sys.reduced(&self.y, &mut self.q, &mut self.v);
         self.max_drift = self.max_drift.max(drift);
-        self.recorder.record(model, sys.forces(), t, &self.q, &self.v, drift);
+        self.recorder.record(model, sys.forces_mut(), t, &self.q, &self.v, drift);
     }
 
     /// Records every sample due up to `t` (before `t` only, when the
@@ -420,10 +462,10 @@ fn drive<S: Simulated, I: Integrator<S>>(
     let (t0, t_end) = (0.0, settings.duration);
     let fail = |t: f64| move |error: IntegrateError| SimError::Integration { t, error };
     let y0 = sys.initial(q0, v0)?;
-    sys.forces_mut().engage(&model, q0);
+    sys.forces_mut().engage(&model, q0, v0);
     int.init(sys, t0, &y0).map_err(fail(t0))?;
     let mut out = Sampler {
-        recorder: Recorder::new(&model),
+        recorder: Recorder::new(&model, sys.forces()),
         q: vec![0.0; model.nq()],
         v: vec![0.0; model.nv()],
         y: y0.clone(),
@@ -435,6 +477,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
     };
     out.record(sys, &model, t0);
     let (mut limit_events, mut reparameterizations) = (0u64, 0u64);
+    let mut contact_events = vec![];
     // breakpoints strictly inside the run, in order
     let mut breaks: Vec<f64> =
         sys.forces().actuation.breakpoints().iter().copied().filter(|&b| b > t0 && b < t_end).collect();
@@ -461,10 +504,26 @@ fn drive<S: Simulated, I: Integrator<S>>(
                 let handled = sys.event(&hit, &mut y)?;
                 limit_events += handled.limit as u64;
                 reparameterizations += handled.reparameterizations as u64;
+                for c in handled.contacts {
+                    contact_events.push(ContactEvent {
+                        t,
+                        contact: sys
+                            .forces()
+                            .contacts
+                            .as_ref()
+                            .map_or(String::new(), |s| s.environment().contacts[c.contact].name.clone()),
+                        from: c.from,
+                        to: c.to,
+                    });
+                }
             }
             // at a breakpoint the forces' slope jumps: no history across it
             int.init(sys, t, &y).map_err(fail(t))?;
             out.take_until(sys, int, &model, t, true).map_err(fail(t))?;
+        }
+        if sys.forces().contacts.is_some() {
+            int.interpolate(t, &mut y).map_err(fail(t))?;
+            check_penetration(sys, &model, t, &y)?;
         }
         let stats = int.stats();
         progress(&Progress {
@@ -480,5 +539,28 @@ fn drive<S: Simulated, I: Integrator<S>>(
         max_constraint_drift: out.max_drift,
         limit_events,
         reparameterizations,
+        contact_events,
     })
+}
+
+/// Stops the run when a contact is deeper than the environment's bound.
+fn check_penetration<S: Simulated>(sys: &mut S, model: &Model, t: f64, y: &[f64]) -> Result<(), SimError> {
+    let (mut q, mut v) = (vec![0.0; model.nq()], vec![0.0; model.nv()]);
+    sys.reduced(y, &mut q, &mut v);
+    let Some(contacts) = sys.forces_mut().contacts.as_mut() else { return Ok(()) };
+    let bound = contacts.environment().penetration_bound;
+    match contacts.max_penetration(model, &q, &v) {
+        (depth, Some(k)) if depth > bound => {
+            let (touch, vel) = contacts.touch(k);
+            Err(SimError::Penetration {
+                contact: contacts.environment().contacts[k].name.clone(),
+                t,
+                depth,
+                bound,
+                point: touch.point.into(),
+                velocity: vel.into(),
+            })
+        }
+        _ => Ok(()),
+    }
 }

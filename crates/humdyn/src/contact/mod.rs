@@ -1,0 +1,21 @@
+//! Contacts and impacts: paper 000's general model of motion and impact,
+//! in which the body's end segments touch the environment (their chains
+//! close) or not (they open), and impacts happen when a contact closes.
+//!
+//! - [`geometry`]: where a shape (point, sphere, ellipsoid) touches a
+//!   surface (plane, sphere), exactly;
+//! - [`law`]: the compliant contact law (Hunt–Crossley + Coulomb with
+//!   stiction);
+//! - [`environment`]: surfaces, contacts, and the bodies an environment
+//!   adds to a model (a trampoline bed, a ball);
+//! - [`set`]: the contacts at run time — statuses, forces, events.
+
+pub mod environment;
+pub mod geometry;
+pub mod law;
+pub mod set;
+
+pub use environment::{Contact, Environment, EnvironmentError, Surface, TrampolineBed, add_ball, add_trampoline_bed};
+pub use geometry::{ContactShape, SurfaceShape, Touch, touch};
+pub use law::CompliantLaw;
+pub use set::{ContactReaction, ContactStatus, Contacts, StatusChange};

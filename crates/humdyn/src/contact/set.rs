@@ -1,0 +1,457 @@
+//! The contacts of an environment at run time: their status (open,
+//! sticking, slipping — part of the simulated state, changed only at
+//! events, so that every chain's status is recorded over time), the
+//! compliant forces and their generalized forces
+//! `τ_c = Σ_i J_iᵀ φ_i` (paper 000 eq 12's external term), the event
+//! functions that locate touchdown, lift-off, slip and stick, and what
+//! each contact transmits (for the outputs).
+//!
+//! Reads `(q, v)`; runs its own forward kinematics (world placements and
+//! velocities) in its own workspace. A force `f` on a contact's body at
+//! world point `x` is applied as the world spatial force `(x × f, f)`,
+//! and its opposite on the surface's body; `τ_c` then follows from one
+//! backward pass over the tree, `τ_c,k = S_kᵀ Σ_{b ⪰ body(k)} f_b`.
+
+use super::environment::Environment;
+use super::geometry::{Touch, touch};
+use super::law::CompliantLaw;
+use crate::Data;
+use crate::algorithms::kinematics::{position_step, velocity_step};
+use crate::model::Model;
+use crate::spatial::{Force, Transform};
+use nalgebra::Vector3;
+
+/// A contact's status: part of the simulated state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ContactStatus {
+    /// Not touching: the chain is open.
+    Open,
+    /// Touching and sticking to `anchor` (surface frame, m).
+    Stick {
+        /// The anchor, in the surface's frame, m.
+        anchor: Vector3<f64>,
+    },
+    /// Touching and slipping, having started in direction `direction`
+    /// (world, unit).
+    Slip {
+        /// The slip direction at its start, world.
+        direction: Vector3<f64>,
+    },
+}
+
+impl ContactStatus {
+    /// 0 open, 1 sticking, 2 slipping (the recorded code).
+    pub fn code(&self) -> u8 {
+        match self {
+            ContactStatus::Open => 0,
+            ContactStatus::Stick { .. } => 1,
+            ContactStatus::Slip { .. } => 2,
+        }
+    }
+
+    /// Whether the contact is closed.
+    pub fn is_closed(&self) -> bool {
+        !matches!(self, ContactStatus::Open)
+    }
+}
+
+/// What a contact transmits at the last evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactReaction {
+    /// The geometry (point, normal, depth).
+    pub touch: Touch,
+    /// The force on the contact's body at `touch.point`, world, N.
+    pub force: Vector3<f64>,
+    /// Velocity of the body's point relative to the surface, world, m/s.
+    pub velocity: Vector3<f64>,
+}
+
+/// A status change at an event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StatusChange {
+    /// The contact.
+    pub contact: usize,
+    /// Its status before.
+    pub from: ContactStatus,
+    /// Its status after.
+    pub to: ContactStatus,
+}
+
+/// The contacts at run time.
+#[derive(Clone, Debug)]
+pub struct Contacts {
+    env: Environment,
+    status: Vec<ContactStatus>,
+    data: Data,
+    /// World spatial force on each body (then summed over subtrees).
+    acc: Vec<Force<f64>>,
+    reactions: Vec<ContactReaction>,
+}
+
+/// Event functions per contact.
+pub(crate) const EVENTS_PER_CONTACT: usize = 2;
+
+/// Hysteresis of touchdown and lift-off, m.
+pub const DEPTH_MARGIN: f64 = 1e-9;
+
+/// Hysteresis of the stop of a slipping contact, m/s.
+pub const SPEED_MARGIN: f64 = 1e-9;
+
+/// A contact that stops slipping sticks with its friction force at this
+/// fraction of the Coulomb bound.
+const STICK_INSIDE: f64 = 1.0 - 1e-6;
+
+impl Contacts {
+    /// The contacts of `env` on `model` (checked), all open.
+    pub fn new(model: &Model, env: Environment) -> Result<Self, super::EnvironmentError> {
+        env.check(model)?;
+        let n = env.contacts.len();
+        let zero = ContactReaction {
+            touch: Touch { point: Vector3::zeros(), normal: Vector3::z(), depth: f64::NEG_INFINITY },
+            force: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+        };
+        Ok(Contacts {
+            env,
+            status: vec![ContactStatus::Open; n],
+            data: model.data(),
+            acc: vec![Force::zero(); model.nbodies()],
+            reactions: vec![zero; n],
+        })
+    }
+
+    /// The environment.
+    pub fn environment(&self) -> &Environment {
+        &self.env
+    }
+
+    /// The statuses (one per contact of [`Environment::contacts`]).
+    pub fn status(&self) -> &[ContactStatus] {
+        &self.status
+    }
+
+    /// What each contact transmitted at the last evaluation.
+    pub fn reactions(&self) -> &[ContactReaction] {
+        &self.reactions
+    }
+
+    /// World placements and velocities of every body at `(q, v)`.
+    fn kinematics(&mut self, model: &Model, q: &[f64], v: &[f64]) {
+        let d = &mut self.data;
+        d.velocity[0] = crate::spatial::Motion::zero();
+        for i in 1..model.nbodies() {
+            position_step(model, d, q, i);
+            velocity_step(model, d, v, i);
+        }
+    }
+
+    /// The world pose of contact `k`'s shape and of its surface.
+    fn poses(&self, k: usize) -> (Transform<f64>, Transform<f64>) {
+        let c = &self.env.contacts[k];
+        let s = &self.env.surfaces[c.surface];
+        (self.data.placement[c.body] * c.placement, self.data.placement[s.body] * s.placement)
+    }
+
+    /// Geometry and relative velocity of contact `k` (after kinematics).
+    pub(crate) fn touch(&self, k: usize) -> (Touch, Vector3<f64>) {
+        let c = &self.env.contacts[k];
+        let s = &self.env.surfaces[c.surface];
+        let (xc, xs) = self.poses(k);
+        let t = touch(&c.shape, &xc, &s.shape, &xs);
+        let v = self.data.velocity[c.body].linear_at(&t.point) - self.data.velocity[s.body].linear_at(&t.point);
+        (t, v)
+    }
+
+    /// The compliant force of contact `k` in status `status`.
+    fn compliant_force(
+        law: &CompliantLaw,
+        status: &ContactStatus,
+        t: &Touch,
+        v: &Vector3<f64>,
+        anchor_world: impl Fn(&Vector3<f64>) -> Vector3<f64>,
+    ) -> Vector3<f64> {
+        let n = t.normal;
+        let vn = v.dot(&n);
+        let fnorm = law.normal_force(t.depth, -vn);
+        let vt = v - n * vn;
+        let ft = match status {
+            ContactStatus::Open => return Vector3::zeros(),
+            ContactStatus::Stick { anchor } => {
+                let d = t.point - anchor_world(anchor);
+                let dt = d - n * d.dot(&n);
+                -(dt + vt * law.stiction_damping) * (fnorm / law.stiction_distance)
+            }
+            ContactStatus::Slip { direction } => {
+                let w = vt + direction * law.stiction_velocity;
+                let wn = w.norm();
+                if wn > 0.0 { -w * (law.friction * fnorm / wn) } else { Vector3::zeros() }
+            }
+        };
+        n * fnorm + ft
+    }
+
+    /// Evaluates every contact's geometry and every compliant contact's
+    /// force at `(q, v)` into [`Self::reactions`], and the world spatial
+    /// forces on the bodies; returns whether any force acts.
+    pub fn evaluate(&mut self, model: &Model, q: &[f64], v: &[f64]) -> bool {
+        self.kinematics(model, q, v);
+        self.acc.iter_mut().for_each(|f| *f = Force::zero());
+        let mut any = false;
+        for k in 0..self.env.contacts.len() {
+            let (t, vel) = self.touch(k);
+            let c = &self.env.contacts[k];
+            let force = if self.status[k].is_closed() {
+                self.compliant_force_of(k, &c.law, &self.status[k], &t, &vel)
+            } else {
+                Vector3::zeros()
+            };
+            self.reactions[k] = ContactReaction { touch: t, force, velocity: vel };
+            if force != Vector3::zeros() {
+                any = true;
+                let w = Force::at_point(&t.point, &force, &Vector3::zeros());
+                self.acc[c.body] += w;
+                let sb = self.env.surfaces[c.surface].body;
+                self.acc[sb] -= w;
+            }
+        }
+        any
+    }
+
+    /// Evaluates every compliant contact at `(q, v)` and adds the
+    /// generalized forces `Σ J_iᵀ φ_i` to `tau` (nv).
+    pub fn add_forces(&mut self, model: &Model, q: &[f64], v: &[f64], tau: &mut [f64]) {
+        if !self.env.contacts.is_empty() && self.evaluate(model, q, v) {
+            generalized_forces(model, &self.data, &mut self.acc, tau);
+        }
+    }
+
+    /// Number of event functions ([`EVENTS_PER_CONTACT`] per contact).
+    pub fn event_count(&self) -> usize {
+        EVENTS_PER_CONTACT * self.env.contacts.len()
+    }
+
+    /// The event functions at `(q, v)` into `g`, two per contact. Each is
+    /// positive while the contact keeps its status and falls through zero
+    /// when it changes: open — `ε_d − δ` (touchdown at depth `ε_d`);
+    /// closed — `δ + ε_d` (lift-off at separation `ε_d`); sticking —
+    /// `μ f_n − ‖f_t‖` (slips); slipping — `v_t · u₀ + ε_v` (stops along
+    /// its first direction). The margins `ε_d` = [`DEPTH_MARGIN`] and
+    /// `ε_v` = [`SPEED_MARGIN`] keep a function that was just crossed from
+    /// reading zero at the restart.
+    pub fn events(&mut self, model: &Model, q: &[f64], v: &[f64], g: &mut [f64]) {
+        if g.is_empty() {
+            return;
+        }
+        self.kinematics(model, q, v);
+        for k in 0..self.env.contacts.len() {
+            let [g0, g1] = self.event_values(k);
+            g[EVENTS_PER_CONTACT * k] = g0;
+            g[EVENTS_PER_CONTACT * k + 1] = g1;
+        }
+    }
+
+    /// Contact `k`'s two event functions in its current status
+    /// (kinematics current).
+    fn event_values(&self, k: usize) -> [f64; 2] {
+        let (t, vel) = self.touch(k);
+        let c = &self.env.contacts[k];
+        let status = &self.status[k];
+        let g0 = if status.is_closed() { t.depth + DEPTH_MARGIN } else { DEPTH_MARGIN - t.depth };
+        let g1 = match status {
+            s @ ContactStatus::Stick { .. } => {
+                let f = self.compliant_force_of(k, &c.law, s, &t, &vel);
+                let fnorm = f.dot(&t.normal);
+                c.law.friction * fnorm - (f - t.normal * fnorm).norm()
+            }
+            ContactStatus::Slip { direction } => vel.dot(direction) + SPEED_MARGIN,
+            ContactStatus::Open => 1.0,
+        };
+        [g0, g1]
+    }
+
+    /// The compliant force of contact `k` in status `status` at `(t, vel)`.
+    fn compliant_force_of(
+        &self,
+        k: usize,
+        law: &CompliantLaw,
+        status: &ContactStatus,
+        t: &Touch,
+        vel: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let c = &self.env.contacts[k];
+        let sb = self.env.surfaces[c.surface].body;
+        let xs = self.data.placement[sb] * self.env.surfaces[c.surface].placement;
+        Self::compliant_force(law, status, t, vel, |a| xs.act_point(a))
+    }
+
+    /// The status contact `k` takes when it closes or is re-evaluated:
+    /// sticking (anchored where it is) when it slides slower than its
+    /// stiction velocity, else slipping along its sliding direction.
+    /// Kinematics must be current.
+    fn closed_status(&self, k: usize) -> ContactStatus {
+        let (t, vel) = self.touch(k);
+        let c = &self.env.contacts[k];
+        let vt = vel - t.normal * vel.dot(&t.normal);
+        if vt.norm() <= c.law.stiction_velocity || vt.norm() == 0.0 {
+            self.stick_at(k, &t, Vector3::zeros())
+        } else {
+            ContactStatus::Slip { direction: vt.normalize() }
+        }
+    }
+
+    /// Sticking, anchored at `d` (world) behind the touch point.
+    fn stick_at(&self, k: usize, t: &Touch, d: Vector3<f64>) -> ContactStatus {
+        let (_, xs) = self.poses(k);
+        ContactStatus::Stick { anchor: xs.inv_act_point(&(t.point - d)) }
+    }
+
+    /// Sets every contact's status from the state `(q, v)` at the start of
+    /// a run: touching contacts are closed (see [`Self::closed_status`]).
+    pub fn engage(&mut self, model: &Model, q: &[f64], v: &[f64]) {
+        self.status.iter_mut().for_each(|s| *s = ContactStatus::Open);
+        self.kinematics(model, q, v);
+        self.settle();
+    }
+
+    /// The transition of compliant contact `k` whose event function
+    /// `which` fell through zero (kinematics current).
+    fn transition(&self, k: usize, which: usize) -> ContactStatus {
+        let from = self.status[k];
+        let law = self.env.contacts[k].law;
+        match (which, from) {
+            (0, ContactStatus::Open) => self.closed_status(k),
+            (0, _) => ContactStatus::Open,
+            (1, s @ ContactStatus::Stick { .. }) => {
+                // the load overcame friction: slip the way the spring
+                // force is pushed back
+                let (t, vel) = self.touch(k);
+                let f = self.compliant_force_of(k, &law, &s, &t, &vel);
+                let ft = f - t.normal * f.dot(&t.normal);
+                match ft.try_normalize(0.0) {
+                    Some(u) => ContactStatus::Slip { direction: -u },
+                    None => s,
+                }
+            }
+            (1, s @ ContactStatus::Slip { .. }) => {
+                // stopped along its first direction: stick here, anchored so
+                // that the friction force goes on (just inside the cone: the
+                // spring takes over the sliding force, then relaxes to what
+                // the load needs, within μℓ), or slip on along where it goes
+                let (t, vel) = self.touch(k);
+                let vt = vel - t.normal * vel.dot(&t.normal);
+                if vt.norm() > law.stiction_velocity {
+                    return ContactStatus::Slip { direction: vt.normalize() };
+                }
+                let f = self.compliant_force_of(k, &law, &s, &t, &vel);
+                let fnorm = f.dot(&t.normal);
+                let ft = f - t.normal * fnorm;
+                let d = if fnorm > 0.0 {
+                    -ft * (STICK_INSIDE * law.stiction_distance / fnorm) - vt * law.stiction_damping
+                } else {
+                    Vector3::zeros()
+                };
+                self.stick_at(k, &t, d)
+            }
+            _ => from,
+        }
+    }
+
+    /// Applies every transition whose event function is not positive,
+    /// until all are (at most a few sweeps: each transition arms functions
+    /// that start positive). Returns the changes.
+    fn settle(&mut self) -> Vec<StatusChange> {
+        let mut changes = vec![];
+        for _ in 0..4 * EVENTS_PER_CONTACT {
+            let mut changed = false;
+            for k in 0..self.env.contacts.len() {
+                let g = self.event_values(k);
+                if let Some(which) = (0..EVENTS_PER_CONTACT).find(|&w| g[w] <= 0.0) {
+                    let from = self.status[k];
+                    let to = self.transition(k, which);
+                    if to != from {
+                        self.status[k] = to;
+                        changes.push(StatusChange { contact: k, from, to });
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        changes
+    }
+
+    /// Handles the root of event `index` (of [`Self::events`]) at
+    /// `(q, v)`: compliant touchdown and lift-off, stick to slip and slip
+    /// to stick, for that contact and for every other whose function has
+    /// reached zero too (simultaneous events). Returns the changes.
+    /// (Rigid contacts are handled by the constrained dynamics.)
+    pub fn handle_event(&mut self, model: &Model, index: usize, q: &[f64], v: &[f64]) -> Vec<StatusChange> {
+        let k = index / EVENTS_PER_CONTACT;
+        if k >= self.env.contacts.len() {
+            return vec![];
+        }
+        self.kinematics(model, q, v);
+        let from = self.status[k];
+        let to = self.transition(k, index % EVENTS_PER_CONTACT);
+        self.status[k] = to;
+        let mut changes = if to != from { vec![StatusChange { contact: k, from, to }] } else { vec![] };
+        changes.extend(self.settle());
+        changes
+    }
+
+    /// The deepest penetration at `q` over all contacts, and the contact,
+    /// m (kinematics recomputed).
+    pub fn max_penetration(&mut self, model: &Model, q: &[f64], v: &[f64]) -> (f64, Option<usize>) {
+        self.kinematics(model, q, v);
+        let mut best = (0.0, None);
+        for k in 0..self.env.contacts.len() {
+            let d = self.touch(k).0.depth;
+            if d > best.0 {
+                best = (d, Some(k));
+            }
+        }
+        best
+    }
+
+    /// Elastic energy stored in the closed compliant contacts at `q`, J:
+    /// the normal springs' `k δⁿ⁺¹/(n + 1)` (the sticking springs' share,
+    /// below `μ f_n ℓ / 2` per contact, is not counted).
+    pub fn elastic_energy(&mut self, model: &Model, q: &[f64]) -> f64 {
+        if self.env.contacts.is_empty() {
+            return 0.0;
+        }
+        for i in 1..model.nbodies() {
+            position_step(model, &mut self.data, q, i);
+        }
+        let mut e = 0.0;
+        for k in 0..self.env.contacts.len() {
+            let c = &self.env.contacts[k];
+            if self.status[k].is_closed() {
+                let l = &c.law;
+                let s = &self.env.surfaces[c.surface];
+                let (xc, xs) = self.poses(k);
+                e += l.elastic_energy(touch(&c.shape, &xc, &s.shape, &xs).depth);
+            }
+        }
+        e
+    }
+}
+
+/// `τ += Σ_k S_kᵀ f_subtree(k)`: the generalized forces of the world
+/// spatial forces `f` (one per body, at the world origin; summed over
+/// subtrees in place). `data` holds the current world motion subspaces.
+pub(crate) fn generalized_forces(model: &Model, data: &Data, f: &mut [Force<f64>], tau: &mut [f64]) {
+    for i in (1..model.nbodies()).rev() {
+        let fi = f[i];
+        let iv = model.idx_v(i);
+        for k in iv..iv + model.nv_of(i) {
+            tau[k] += data.cdof[k].dot(&fi);
+        }
+        let p = model.parents()[i];
+        if p != 0 {
+            f[p] += fi;
+        }
+    }
+}

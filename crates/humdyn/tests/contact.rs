@@ -1,0 +1,432 @@
+//! Compliant contacts against their analytic answers: Hunt–Crossley
+//! rebounds, Coulomb sliding and sticking, a standing body carried by
+//! compliant ground, and a mass riding a trampoline bed.
+
+mod common;
+
+use humdyn::Model;
+use humdyn::contact::{CompliantLaw, ContactShape, Contacts, Environment, add_ball};
+use humdyn::model::{ModelBuilder, ModelSpec};
+use humdyn::sim::{Formulation, IntegratorKind, JointForces, Outcome, Settings, simulate};
+use humdyn::spatial::Transform;
+use nalgebra::Vector3;
+
+/// A solid ball of mass `m` and radius `r`, its centre at `z`.
+fn ball_model(m: f64, r: f64, z: f64, gravity: f64) -> Model {
+    let mut spec = ModelSpec::new("ball");
+    spec.gravity = Vector3::new(0.0, 0.0, -gravity);
+    add_ball(&mut spec, "ball", m, r, Vector3::new(0.0, 0.0, z));
+    spec.poses.clear();
+    ModelBuilder::from_spec(spec).build().expect("ball model")
+}
+
+/// The ball's sphere against a ground plane at height 0.
+fn ball_on_ground(model: &Model, r: f64, law: CompliantLaw, normal: Vector3<f64>) -> JointForces {
+    let mut env = Environment::new();
+    let ground = env.add_ground(0.0, normal);
+    env.add_contact(humdyn::contact::Contact {
+        name: "ball".into(),
+        body: 1,
+        placement: Transform::identity(),
+        shape: ContactShape::Sphere { radius: r },
+        surface: ground,
+        law,
+        group: Some("ball".into()),
+    });
+    let mut forces = JointForces::new(model);
+    forces.damping = false;
+    forces.contacts = Some(Contacts::new(model, env).expect("environment"));
+    forces
+}
+
+fn settings(f: Formulation, i: IntegratorKind, duration: f64, tol: f64, rate: f64) -> Settings {
+    Settings { duration, rate, formulation: f, integrator: i, rtol: tol, atol: tol, step: 1e-5 }
+}
+
+fn ball_state(z: f64, vz: f64) -> (Vec<f64>, Vec<f64>) {
+    (vec![0.0, 0.0, z, 1.0, 0.0, 0.0, 0.0], vec![0.0, 0.0, 0.0, 0.0, 0.0, vz])
+}
+
+fn column(out: &Outcome, name: &str) -> Vec<f64> {
+    out.recording.column(name).unwrap_or_else(|| panic!("column {name}"))
+}
+
+#[test]
+fn a_compliant_ball_rebounds_at_the_hunt_crossley_speed() {
+    // without gravity the first integral of m δ̈ = −k δⁿ (1 + c δ̇) gives
+    // the exit speed exactly, whatever the mass, k and n
+    let (m, r) = (0.45, 0.11);
+    let model = ball_model(m, r, 0.2, 0.0);
+    for (c, v_in) in [(3.0, 0.3), (0.5, 1.0), (0.2, 2.0)] {
+        let law = CompliantLaw { dissipation: c, friction: 0.0, ..Default::default() };
+        let expected = law.rebound_speed(v_in);
+        for (f, i) in [
+            (Formulation::Reduced, IntegratorKind::Rk45),
+            (Formulation::Reduced, IntegratorKind::Bdf),
+            (Formulation::Body, IntegratorKind::Bdf),
+        ] {
+            let forces = ball_on_ground(&model, r, law, Vector3::z());
+            let (q0, v0) = ball_state(0.2, -v_in);
+            let duration = 0.09 / v_in + 0.2;
+            let out = simulate(&model, forces, &settings(f, i, duration, 1e-10, 100.0), &q0, &v0, &mut |_| {}).unwrap();
+            let vz = *column(&out, "ball_vz_speed").last().unwrap();
+            let lost = 0.5 * m * (v_in * v_in - vz * vz);
+            let predicted = 0.5 * m * (v_in * v_in - expected * expected);
+            println!(
+                "c = {c} s/m, v_in = {v_in} m/s, {}/{}: rebound {vz:.9} m/s (predicted {expected:.9}), energy lost {lost:.6e} J (predicted {predicted:.6e}), {} contact events",
+                f.name(),
+                i.name(),
+                out.contact_events.len()
+            );
+            assert!((vz - expected).abs() < 1e-6 * v_in, "{vz} vs {expected}");
+            assert_eq!(out.contact_events.len(), 2, "touchdown and lift-off");
+        }
+    }
+}
+
+/// A block of mass `m` with half extents `(a, b, h)` on four corner point
+/// contacts, gravity `g` (world).
+fn block_on_ground(m: f64, half: Vector3<f64>, g: Vector3<f64>, law: CompliantLaw) -> (Model, JointForces) {
+    use humdyn::model::{BodySpec, JointType};
+    let mut spec = ModelSpec::new("block");
+    spec.gravity = g;
+    let inertia = nalgebra::Matrix3::from_diagonal(&Vector3::new(
+        half.y * half.y + half.z * half.z,
+        half.x * half.x + half.z * half.z,
+        half.x * half.x + half.y * half.y,
+    )) * (m / 3.0);
+    spec.bodies.push(BodySpec::new(
+        "block",
+        "world",
+        "block",
+        JointType::Free,
+        Transform::identity(),
+        m,
+        Vector3::zeros(),
+        inertia,
+    ));
+    let model = ModelBuilder::from_spec(spec).build().expect("block");
+    let mut env = Environment::new();
+    let ground = env.add_ground(0.0, Vector3::z());
+    for (k, (sx, sy)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].into_iter().enumerate() {
+        env.add_contact(humdyn::contact::Contact {
+            name: format!("corner_{k}"),
+            body: 1,
+            placement: Transform::from_translation(Vector3::new(sx * half.x, sy * half.y, -half.z)),
+            shape: ContactShape::Point,
+            surface: ground,
+            law,
+            group: Some("block".into()),
+        });
+    }
+    let mut forces = JointForces::new(&model);
+    forces.damping = false;
+    forces.contacts = Some(Contacts::new(&model, env).expect("environment"));
+    (model, forces)
+}
+
+/// The resting depth of `n` equal point contacts under weight `w`.
+fn resting_depth(law: &CompliantLaw, w: f64, n: f64) -> f64 {
+    (w / n / law.stiffness).powf(1.0 / law.exponent)
+}
+
+#[test]
+fn a_sliding_block_decelerates_at_mu_g_and_stops_where_coulomb_says() {
+    let (m, g, mu, v0) = (10.0, 9.81, 0.5, 2.0);
+    let half = Vector3::new(0.2, 0.15, 0.05);
+    let law = CompliantLaw { friction: mu, ..Default::default() };
+    let (model, forces) = block_on_ground(m, half, Vector3::new(0.0, 0.0, -g), law);
+    let z0 = half.z - resting_depth(&law, m * g, 4.0);
+    let q0 = vec![0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0];
+    let v0s = vec![0.0, 0.0, 0.0, v0, 0.0, 0.0];
+    let t_stop = v0 / (mu * g);
+    let d_stop = v0 * v0 / (2.0 * mu * g);
+    for (f, i) in [
+        (Formulation::Reduced, IntegratorKind::Bdf),
+        (Formulation::Reduced, IntegratorKind::Rk45),
+        (Formulation::Body, IntegratorKind::Bdf),
+    ] {
+        let out =
+            simulate(&model, forces_clone(&model, &forces), &settings(f, i, 1.5, 1e-9, 1000.0), &q0, &v0s, &mut |_| {})
+                .unwrap();
+        let x = column(&out, "block_x");
+        let t = column(&out, "time");
+        // deceleration over the middle of the slide, from the speed column
+        let vx = column(&out, "block_vx_speed");
+        let (k1, k2) = ((0.1 * 1000.0) as usize, (0.3 * 1000.0) as usize);
+        let decel = (vx[k1] - vx[k2]) / (t[k2] - t[k1]);
+        let stopped =
+            out.contact_events.iter().filter(|e| e.to.code() == 1 && e.t > 0.0).map(|e| e.t).fold(f64::NAN, f64::max);
+        let x_end = *x.last().unwrap();
+        let x_stop = x[(stopped * 1000.0).round() as usize];
+        println!(
+            "{}/{}: deceleration {decel:.9} m/s² (μg = {:.9}), stopped at t = {stopped:.6} s ({t_stop:.6}), at x = {x_stop:.7} m ({d_stop:.7}), at rest at {x_end:.7} m; {} steps, {} contact events",
+            f.name(),
+            i.name(),
+            mu * g,
+            out.stats.steps,
+            out.contact_events.len()
+        );
+        // the normal contact rings at the 1e-6 m level: instantaneous
+        // friction within 1e-4 of μmg, on average within 1e-5
+        assert!((decel - mu * g).abs() < 1e-4 * mu * g, "{decel}");
+        assert!((v0 / stopped - mu * g).abs() < 1e-5 * mu * g, "mean deceleration {}", v0 / stopped);
+        assert!((x_stop - d_stop).abs() < 1e-4, "{x_stop} vs {d_stop}");
+        // the sticking spring takes over the sliding force and relaxes:
+        // the block comes to rest about μℓ short of where it stopped
+        assert!((x_end - x_stop).abs() < 1.2 * mu * law.stiction_distance, "{x_end} vs {x_stop}");
+        assert!((stopped - t_stop).abs() < 1e-4, "{stopped}");
+        // at rest after the stop: no creep
+        let k = ((t_stop + 0.5) * 1000.0) as usize;
+        assert!((x[k] - x_end).abs() < 1e-9, "creeps by {}", x_end - x[k]);
+    }
+}
+
+fn forces_clone(model: &Model, f: &JointForces) -> JointForces {
+    let mut out = JointForces::new(model);
+    out.damping = f.damping;
+    out.contacts = f.contacts.clone();
+    out
+}
+
+#[test]
+fn a_block_on_an_incline_below_the_friction_angle_does_not_creep() {
+    let (m, g, mu): (f64, f64, f64) = (10.0, 9.81, 0.6);
+    let theta = 0.8 * mu.atan();
+    let half = Vector3::new(0.2, 0.15, 0.05);
+    let law = CompliantLaw { friction: mu, ..Default::default() };
+    let gravity = Vector3::new(g * theta.sin(), 0.0, -g * theta.cos());
+    let (model, forces) = block_on_ground(m, half, gravity, law);
+    let z0 = half.z - resting_depth(&law, m * g * theta.cos(), 4.0);
+    let q0 = vec![0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0];
+    let out = simulate(
+        &model,
+        forces,
+        &settings(Formulation::Reduced, IntegratorKind::Bdf, 10.0, 1e-9, 100.0),
+        &q0,
+        &[0.0; 6],
+        &mut |_| {},
+    )
+    .unwrap();
+    let x = column(&out, "block_x");
+    let creep = x.last().unwrap() - x[100];
+    let settle = x[100] - x[0];
+    let slips = out.contact_events.iter().filter(|e| e.to.code() == 2).count();
+    println!(
+        "incline at {:.2}° (friction angle {:.2}°): settles {settle:.3e} m along the slope in the first second, then moves {creep:.3e} m in 9 s; {slips} slips, {} steps",
+        theta.to_degrees(),
+        mu.atan().to_degrees(),
+        out.stats.steps
+    );
+    assert_eq!(slips, 0);
+    assert!(creep.abs() < 1e-9, "creep {creep}");
+    assert!(settle.abs() < 1e-3);
+}
+
+/// The human standing pose leaned about the feet so that the whole-body
+/// mass centre is above the centroid of the foot contact points (the
+/// centre of pressure of equally loaded contacts), feet flat at depth
+/// `depth`: an equilibrium of the feet on compliant ground.
+fn balanced_standing(model: &Model, env: &Environment, depth: f64) -> Vec<f64> {
+    use humdyn::algorithms::{center_of_mass, forward_kinematics};
+    let standing = model.pose("standing").unwrap().to_vec();
+    let names = model.q_names();
+    let at = |n: &str| names.iter().position(|x| x == n).unwrap();
+    let (ia_r, ia_l) = (at("ankle_r"), at("ankle_l"));
+    let mut data = model.data();
+    let points = |q: &[f64], data: &mut humdyn::Data| -> Vec<Vector3<f64>> {
+        forward_kinematics(model, data, q).unwrap();
+        env.contacts.iter().map(|c| data.placement(c.body).act_point(&c.placement.trans)).collect()
+    };
+    let pose = |theta: f64, sign: f64, data: &mut humdyn::Data| -> Vec<f64> {
+        let mut q = standing.clone();
+        // lean about the world's medio-lateral axis
+        let r0 = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[3], q[4], q[5], q[6]));
+        let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta) * r0;
+        q[3..7].copy_from_slice(&[r.w, r.i, r.j, r.k]);
+        q[ia_r] += sign * theta;
+        q[ia_l] += sign * theta;
+        // put the feet back where they stood, flat, `depth` deep
+        let p0 = points(&standing, data);
+        let p = points(&q, data);
+        let shift = (p0[0] - p[0]) - Vector3::new(0.0, 0.0, depth);
+        for k in 0..3 {
+            q[k] += shift[k];
+        }
+        q
+    };
+    // the ankle sign that keeps the feet flat
+    let flatness = |q: &[f64], data: &mut humdyn::Data| {
+        let p = points(q, data);
+        p.iter().map(|x| x.z).fold(f64::NEG_INFINITY, f64::max) - p.iter().map(|x| x.z).fold(f64::INFINITY, f64::min)
+    };
+    let sign = if flatness(&pose(0.1, 1.0, &mut data), &mut data) < flatness(&pose(0.1, -1.0, &mut data), &mut data) {
+        1.0
+    } else {
+        -1.0
+    };
+    let offset = |theta: f64, data: &mut humdyn::Data| {
+        let q = pose(theta, sign, data);
+        let com = center_of_mass(model, data, &q).unwrap();
+        let p = points(&q, data);
+        com.x - p.iter().map(|x| x.x).sum::<f64>() / p.len() as f64
+    };
+    let (mut a, mut b) = (0.0, 0.1);
+    let (mut fa, mut fb) = (offset(a, &mut data), offset(b, &mut data));
+    for _ in 0..30 {
+        let c = b - fb * (b - a) / (fb - fa);
+        (a, fa) = (b, fb);
+        b = c;
+        fb = offset(b, &mut data);
+        if fb.abs() < 1e-12 {
+            break;
+        }
+    }
+    let q = pose(b, sign, &mut data);
+    assert!(flatness(&q, &mut data) < 1e-9);
+    q
+}
+
+#[test]
+fn a_standing_human_on_compliant_ground_carries_its_weight_over_its_feet() {
+    use humdyn::human::{HumanOptions, Sex, human};
+    use humdyn::sim::Actuation;
+    let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
+    let law = CompliantLaw::default();
+    let mut env = Environment::new();
+    let ground = env.add_ground(0.0, Vector3::z());
+    env.add_human_feet(&model, ground, law).unwrap();
+    let weight = model.total_mass() * 9.81;
+    let q0 = balanced_standing(&model, &env, resting_depth(&law, weight, env.contacts.len() as f64));
+    let mut forces = JointForces::new(&model);
+    // a passive body folds: a posture controller holds the pose (stiff
+    // enough for the ankles to carry the whole body)
+    forces.actuation = Actuation::hold_pose(&model, q0.clone(), 20000.0, 2000.0);
+    forces.contacts = Some(Contacts::new(&model, env).unwrap());
+    let s = settings(Formulation::Reduced, IntegratorKind::Bdf, 10.0, 1e-7, 10.0);
+    let out = simulate(&model, forces, &s, &q0, &vec![0.0; model.nv()], &mut |_| {}).unwrap();
+    let grf: Vec<f64> =
+        column(&out, "grf_foot_r_z").iter().zip(column(&out, "grf_foot_l_z")).map(|(r, l)| r + l).collect();
+    let n = grf.len() - 1;
+    let x = column(&out, "root_x");
+    // the fore-aft sway of the whole body rocking on its compliant feet,
+    // lightly damped by the Hunt–Crossley dissipation: its range over
+    // 2–4 s and over 8–10 s
+    let range = |a: usize, b: usize| {
+        let w = &x[a..=b];
+        w.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - w.iter().fold(f64::INFINITY, |m, v| m.min(*v))
+    };
+    let (early, late) = (range(20, 40), range(80, 100));
+    let (cx_r, cx_l) = (column(&out, "cop_foot_r_x")[n], column(&out, "cop_foot_l_x")[n]);
+    // the support polygon's fore-aft extent: the foot contact points
+    let (lo, hi) = support_x(&model, &q0);
+    println!(
+        "standing 10 s: GRF {:.4} N at the end (weight {weight:.4} N, {:+.2e}), CoP x {cx_r:.4} / {cx_l:.4} m in [{lo:.4}, {hi:.4}], fore-aft sway range {early:.2e} m (2–4 s) then {late:.2e} m (8–10 s); {} steps, {} contact events",
+        grf[n],
+        (grf[n] - weight) / weight,
+        out.stats.steps,
+        out.contact_events.len()
+    );
+    assert!(((grf[n] - weight) / weight).abs() < 1e-3);
+    assert!(cx_r > lo && cx_r < hi && cx_l > lo && cx_l < hi);
+    assert!(late < early && late < 2e-3, "sway {early} then {late}");
+    assert!(out.contact_events.iter().all(|e| e.to.is_closed()), "a foot contact opened");
+}
+
+/// The fore-aft extent (world x) of the foot contact points at `q`.
+fn support_x(model: &Model, q: &[f64]) -> (f64, f64) {
+    let mut data = model.data();
+    humdyn::algorithms::forward_kinematics(model, &mut data, q).unwrap();
+    let xs: Vec<f64> = ["heel_r", "toe_r", "heel_l", "toe_l", "met1_r", "met5_r"]
+        .iter()
+        .map(|n| {
+            let f = &model.frames()[model.frame_index(n).unwrap()];
+            data.placement(f.body).act_point(&f.placement.trans).x
+        })
+        .collect();
+    (xs.iter().fold(f64::INFINITY, |m, v| m.min(*v)), xs.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)))
+}
+
+/// A trampoline bed (5 kg on 5 kN/m, surface at 1 m) in a model, with a
+/// point mass of `m` kg on a vertical slider above it, touching it through
+/// a stiff compliant contact.
+fn mass_on_bed(m: f64, damping: f64) -> (Model, JointForces, f64) {
+    use humdyn::contact::{SurfaceShape, TrampolineBed, add_trampoline_bed};
+    use humdyn::model::{BodySpec, JointType};
+    let bed = TrampolineBed { damping, ..Default::default() };
+    let mut spec = ModelSpec::new("mass on bed");
+    add_trampoline_bed(&mut spec, "bed", &bed);
+    spec.bodies.push(BodySpec::new(
+        "mass",
+        "world",
+        "drop",
+        JointType::Prismatic { axis: Vector3::z() },
+        Transform::identity(),
+        m,
+        Vector3::zeros(),
+        nalgebra::Matrix3::identity() * 0.01,
+    ));
+    let model = ModelBuilder::from_spec(spec).build().unwrap();
+    let mut env = Environment::new();
+    let top = env.add_surface("bed", model.body_index("bed").unwrap(), Transform::identity(), SurfaceShape::Plane);
+    let law = CompliantLaw { stiffness: 1e9, exponent: 1.5, dissipation: 0.0, friction: 0.0, ..Default::default() };
+    env.add_contact(humdyn::contact::Contact {
+        name: "mass".into(),
+        body: model.body_index("mass").unwrap(),
+        placement: Transform::identity(),
+        shape: ContactShape::Point,
+        surface: top,
+        law,
+        group: Some("mass".into()),
+    });
+    let mut forces = JointForces::new(&model);
+    forces.damping = damping > 0.0;
+    forces.contacts = Some(Contacts::new(&model, env).unwrap());
+    (model, forces, bed.stiffness)
+}
+
+#[test]
+fn a_mass_riding_a_trampoline_bed_oscillates_at_the_mass_spring_period() {
+    // the point mass stays on the bed: together they are one mass m + M on
+    // the bed's springs, period 2π √((m + M)/k)
+    let (m, mb) = (70.0, 5.0);
+    let (model, forces, k) = mass_on_bed(m, 0.0);
+    let g = 9.81;
+    let sag = (m + mb) * g / k; // static sag of the bed
+    let contact = (m * g / 1e9f64).powf(1.0 / 1.5); // the contact's own
+    let amplitude = 0.05;
+    // bed coordinate (from its rest height), mass coordinate (from the origin)
+    let z_bed = -sag - amplitude;
+    let q0 = vec![z_bed, 1.0 + z_bed - contact];
+    let s = settings(Formulation::Reduced, IntegratorKind::Bdf, 4.0, 1e-10, 2000.0);
+    let out = simulate(&model, forces, &s, &q0, &[0.0, 0.0], &mut |_| {}).unwrap();
+    let t = column(&out, "time");
+    let zb = column(&out, "bed");
+    // upward crossings of the equilibrium, linearly interpolated
+    let mut ups = vec![];
+    for i in 1..zb.len() {
+        let (a, b) = (zb[i - 1] + sag, zb[i] + sag);
+        if a < 0.0 && b >= 0.0 {
+            ups.push(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
+        }
+    }
+    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    let expected = std::f64::consts::TAU * ((m + mb) / k).sqrt();
+    // the contact's own compliance (linearised: 1.5 k δ^0.5 at the static
+    // load) makes it a two-mass chain: the lower root of
+    // m M ω⁴ − (k m + k_c (m + M)) ω² + k k_c = 0
+    let kc = 1.5 * 1e9 * contact.sqrt();
+    let (a, b, c) = (m * mb, -(k * m + kc * (m + mb)), k * kc);
+    let two_mass = std::f64::consts::TAU / ((-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a)).sqrt();
+    println!(
+        "mass on a bed: period {period:.7} s over {} cycles; rigid point mass {expected:.7} s ({:+.2e}), with the contact's compliance {two_mass:.7} s ({:+.2e}); contact events {}",
+        ups.len() - 1,
+        (period - expected) / expected,
+        (period - two_mass) / two_mass,
+        out.contact_events.len()
+    );
+    assert!(ups.len() >= 4);
+    assert!(((period - two_mass) / two_mass).abs() < 1e-5);
+    assert!(((period - expected) / expected).abs() < 2e-4);
+    assert!(out.contact_events.is_empty(), "the mass left the bed");
+}
