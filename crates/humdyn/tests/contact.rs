@@ -430,3 +430,43 @@ fn a_mass_riding_a_trampoline_bed_oscillates_at_the_mass_spring_period() {
     assert!(((period - expected) / expected).abs() < 2e-4);
     assert!(out.contact_events.is_empty(), "the mass left the bed");
 }
+
+#[test]
+fn a_scenario_drops_a_human_on_its_feet_and_bad_contact_keys_are_named() {
+    use humdyn::io::scenario::{Scenario, parse};
+    let text = r#"
+[body]
+human = { height = 1.75, mass = 70.0, sex = "male" }
+[initial]
+pose = "standing"
+coordinates = { root_z = 1.0 }
+[forces]
+hold_pose = { stiffness = 2e4, damping = 2e3 }
+[environment]
+feet = true
+contact = { friction = 0.9 }
+[simulation]
+duration = 0.4
+rate = 500.0
+"#;
+    let spec = parse(text).unwrap();
+    let sc = Scenario::from_spec(&spec, std::path::Path::new(".")).unwrap();
+    let out = simulate(&sc.model, sc.forces, &sc.settings, &sc.q0, &sc.v0, &mut |_| {}).unwrap();
+    let closed = out.contact_events.iter().filter(|e| e.to.is_closed() && !e.from.is_closed()).count();
+    let deepest = column(&out, "max_penetration").iter().fold(0.0f64, |m, v| m.max(*v));
+    let first = out.contact_events.first().map_or(f64::NAN, |e| e.t);
+    // the soles start 7 cm up (root at 1.0 m instead of the standing height)
+    println!(
+        "scenario drop: first touchdown at {first:.4} s, {closed} contacts closed, deepest penetration {deepest:.4} m, {} steps",
+        out.stats.steps
+    );
+    assert!(closed >= 8, "{closed}");
+    assert!(deepest > 0.0 && deepest < 0.05);
+    // a bad value names its key
+    let bad = text.replace("friction = 0.9", "friction = -1.0");
+    let err = Scenario::from_spec(&parse(&bad).unwrap(), std::path::Path::new(".")).unwrap_err().to_string();
+    assert!(err.contains("environment.contact.friction"), "{err}");
+    let bad = text.replace("feet = true", "feet = true\nfloor = 1");
+    let err = parse(&bad).unwrap_err().to_string();
+    assert!(err.contains("floor"), "{err}");
+}

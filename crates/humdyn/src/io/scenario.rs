@@ -23,6 +23,16 @@
 //! limit_frequency = 10.0    # Hz
 //! limit_damping = 0.75      # s/rad
 //! torques = "torques.csv"   # applied joint forces over time (relative to the scenario file)
+//! hold_pose = { stiffness = 2e4, damping = 2e3 }   # or: a PD holding the initial pose, N·m/rad, N·m·s/rad
+//!
+//! [environment]             # ground contact (leave the section out for none)
+//! ground_height = 0.0       # m
+//! ground_normal = [0.0, 0.0, 1.0]
+//! feet = true               # the human model's heel, metatarsal and toe contacts
+//! segments = false          # every segment ellipsoid touches the ground too
+//! sites = []                # other sites of the model as point contacts
+//! penetration_bound = 0.05  # m: deeper stops the run
+//! contact = { stiffness = 2.4e5, exponent = 1.5, dissipation = 3.0, friction = 0.8 }   # see contact::law
 //!
 //! [simulation]
 //! duration = 1.0            # s
@@ -38,15 +48,17 @@
 //! stats = "stats.json"
 //! ```
 //!
-//! Later sections (environment, motions, reports) join the same file.
+//! Later sections (motions, reports) join the same file.
 
 use crate::Model;
 use crate::algorithms::{JointLimits, LimitLaw};
+use crate::contact::{CompliantLaw, Contacts, Environment};
 use crate::human::{HumanOptions, Sex, human};
 use crate::io::ImportError;
 use crate::io::load::load_model;
 use crate::io::torques::read_torques;
 use crate::sim::{Actuation, Formulation, IntegratorKind, JointForces, Settings};
+use nalgebra::Vector3;
 use rand::SeedableRng;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -68,6 +80,8 @@ pub struct ScenarioSpec {
     /// The forces in its joints.
     #[serde(default)]
     pub forces: ForcesSpec,
+    /// The surfaces it touches.
+    pub environment: Option<EnvironmentSpec>,
     /// Integration settings.
     #[serde(default)]
     pub simulation: SimulationSpec,
@@ -145,6 +159,126 @@ pub struct ForcesSpec {
     /// Applied joint forces over time (CSV, [`crate::io::torques`]),
     /// relative to the scenario file.
     pub torques: Option<String>,
+    /// A posture controller holding the initial pose
+    /// ([`Actuation::hold_pose`]); not with `torques`.
+    pub hold_pose: Option<HoldPoseSpec>,
+}
+
+/// `[forces] hold_pose = { stiffness = 2e4, damping = 2e3 }`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HoldPoseSpec {
+    /// N·m/rad.
+    pub stiffness: f64,
+    /// N·m·s/rad.
+    pub damping: f64,
+}
+
+/// `[environment]`: the ground and the body's contacts with it.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvironmentSpec {
+    /// Height of the ground plane, m.
+    pub ground_height: f64,
+    /// Its outward normal (tilted ground when not +z).
+    pub ground_normal: [f64; 3],
+    /// The human model's foot contacts (heel, metatarsal heads, toe).
+    pub feet: bool,
+    /// Every segment shape as a contact too.
+    pub segments: bool,
+    /// Sites of the model that touch the ground (point contacts).
+    pub sites: Vec<String>,
+    /// The deepest penetration allowed, m.
+    pub penetration_bound: f64,
+    /// The contact law.
+    pub contact: ContactLawSpec,
+}
+
+impl Default for EnvironmentSpec {
+    fn default() -> Self {
+        EnvironmentSpec {
+            ground_height: 0.0,
+            ground_normal: [0.0, 0.0, 1.0],
+            feet: true,
+            segments: false,
+            sites: vec![],
+            penetration_bound: Environment::default().penetration_bound,
+            contact: ContactLawSpec::default(),
+        }
+    }
+}
+
+/// `[environment.contact]`: [`CompliantLaw`]'s parameters (defaults as
+/// there).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactLawSpec {
+    /// N/mⁿ.
+    pub stiffness: f64,
+    /// `n`.
+    pub exponent: f64,
+    /// s/m.
+    pub dissipation: f64,
+    /// Coulomb's μ.
+    pub friction: f64,
+    /// m/s.
+    pub stiction_velocity: f64,
+    /// m.
+    pub stiction_distance: f64,
+    /// s.
+    pub stiction_damping: f64,
+}
+
+impl Default for ContactLawSpec {
+    fn default() -> Self {
+        let l = CompliantLaw::default();
+        ContactLawSpec {
+            stiffness: l.stiffness,
+            exponent: l.exponent,
+            dissipation: l.dissipation,
+            friction: l.friction,
+            stiction_velocity: l.stiction_velocity,
+            stiction_distance: l.stiction_distance,
+            stiction_damping: l.stiction_damping,
+        }
+    }
+}
+
+/// The environment a spec describes, on `model`.
+fn environment(model: &Model, e: &EnvironmentSpec) -> Result<Contacts, SpecError> {
+    let c = &e.contact;
+    let law = CompliantLaw {
+        stiffness: c.stiffness,
+        exponent: c.exponent,
+        dissipation: c.dissipation,
+        friction: c.friction,
+        stiction_velocity: c.stiction_velocity,
+        stiction_distance: c.stiction_distance,
+        stiction_damping: c.stiction_damping,
+    };
+    if let Err((field, value)) = law.check() {
+        return Err(bad(&format!("environment.contact.{field}"), format!("{value} is out of range")));
+    }
+    let n = Vector3::from(e.ground_normal);
+    if !(n.iter().all(|x| x.is_finite()) && n.norm() > 0.0) {
+        return Err(bad("environment.ground_normal", format!("{:?}, expected a non-zero vector", e.ground_normal)));
+    }
+    if !e.ground_height.is_finite() {
+        return Err(bad("environment.ground_height", format!("{}, expected a height in m", e.ground_height)));
+    }
+    let mut env = Environment { penetration_bound: e.penetration_bound, ..Environment::default() };
+    let ground = env.add_ground(e.ground_height, n);
+    if e.feet {
+        env.add_human_feet(model, ground, law).map_err(|err| {
+            bad("environment.feet", format!("{err}: the foot contacts are the human model's (set feet = false)"))
+        })?;
+    }
+    let sites: Vec<&str> = e.sites.iter().map(String::as_str).collect();
+    env.add_site_contacts(model, &sites, ground, law, None).map_err(|err| bad("environment.sites", err.to_string()))?;
+    if e.segments {
+        env.add_shape_contacts(model, ground, law, &[]);
+    }
+    Contacts::new(model, env).map_err(|err| bad("environment", err.to_string()))
 }
 
 impl Default for ForcesSpec {
@@ -156,6 +290,7 @@ impl Default for ForcesSpec {
             limit_frequency: law.frequency,
             limit_damping: law.damping,
             torques: None,
+            hold_pose: None,
         }
     }
 }
@@ -291,6 +426,20 @@ impl Scenario {
         forces.limits = f.limits.then(|| JointLimits::new(&model, law));
         if let Some(t) = &f.torques {
             forces.actuation = Actuation::Table(read_torques(&base.join(t), &model)?);
+        }
+        if let Some(h) = &f.hold_pose {
+            if f.torques.is_some() {
+                return Err(bad("forces.hold_pose", "give either torques or hold_pose, not both").into());
+            }
+            for (key, x) in [("forces.hold_pose.stiffness", h.stiffness), ("forces.hold_pose.damping", h.damping)] {
+                if !(x.is_finite() && x >= 0.0) {
+                    return Err(bad(key, format!("{x}, expected a non-negative number")).into());
+                }
+            }
+            forces.actuation = Actuation::hold_pose(&model, q0.clone(), h.stiffness, h.damping);
+        }
+        if let Some(e) = &spec.environment {
+            forces.contacts = Some(environment(&model, e)?);
         }
         for (key, name) in [("output.trajectory", &spec.output.trajectory), ("output.stats", &spec.output.stats)] {
             if name.is_empty() || Path::new(name).components().count() != 1 {
