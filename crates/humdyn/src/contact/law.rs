@@ -36,8 +36,10 @@
 //! ratio `T √(g/ℓ)/2` ≈ 1 (critical: a load applied at once does not
 //! overshoot into slipping).
 
-/// The compliant law (see the module docs for the equations).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The compliant law (see the module docs for the equations). Scenario
+/// files give it by these field names, each defaulting as here.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct CompliantLaw {
     /// Stiffness `k`, N/mⁿ.
     pub stiffness: f64,

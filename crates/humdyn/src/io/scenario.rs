@@ -191,7 +191,7 @@ pub struct EnvironmentSpec {
     /// The deepest penetration allowed, m.
     pub penetration_bound: f64,
     /// The contact law.
-    pub contact: ContactLawSpec,
+    pub contact: CompliantLaw,
 }
 
 impl Default for EnvironmentSpec {
@@ -203,59 +203,14 @@ impl Default for EnvironmentSpec {
             segments: false,
             sites: vec![],
             penetration_bound: Environment::default().penetration_bound,
-            contact: ContactLawSpec::default(),
-        }
-    }
-}
-
-/// `[environment.contact]`: [`CompliantLaw`]'s parameters (defaults as
-/// there).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct ContactLawSpec {
-    /// N/mⁿ.
-    pub stiffness: f64,
-    /// `n`.
-    pub exponent: f64,
-    /// s/m.
-    pub dissipation: f64,
-    /// Coulomb's μ.
-    pub friction: f64,
-    /// m/s.
-    pub stiction_velocity: f64,
-    /// m.
-    pub stiction_distance: f64,
-    /// s.
-    pub stiction_damping: f64,
-}
-
-impl Default for ContactLawSpec {
-    fn default() -> Self {
-        let l = CompliantLaw::default();
-        ContactLawSpec {
-            stiffness: l.stiffness,
-            exponent: l.exponent,
-            dissipation: l.dissipation,
-            friction: l.friction,
-            stiction_velocity: l.stiction_velocity,
-            stiction_distance: l.stiction_distance,
-            stiction_damping: l.stiction_damping,
+            contact: CompliantLaw::default(),
         }
     }
 }
 
 /// The environment a spec describes, on `model`.
 fn environment(model: &Model, e: &EnvironmentSpec) -> Result<Contacts, SpecError> {
-    let c = &e.contact;
-    let law = CompliantLaw {
-        stiffness: c.stiffness,
-        exponent: c.exponent,
-        dissipation: c.dissipation,
-        friction: c.friction,
-        stiction_velocity: c.stiction_velocity,
-        stiction_distance: c.stiction_distance,
-        stiction_damping: c.stiction_damping,
-    };
+    let law = e.contact;
     if let Err((field, value)) = law.check() {
         return Err(bad(&format!("environment.contact.{field}"), format!("{value} is out of range")));
     }
