@@ -200,3 +200,43 @@ fn scenario_files_run_and_bad_ones_name_key_and_line() {
         assert!(!outdir.exists(), "{text}: left an output");
     }
 }
+
+#[test]
+fn a_scenario_with_ground_contact_writes_reactions_and_the_contact_timeline() {
+    let dir = tmp("drop");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("drop.toml");
+    std::fs::write(
+        &file,
+        r#"
+[body]
+human = { height = 1.75, mass = 70.0, sex = "male" }
+[initial]
+coordinates = { root_z = 1.0 }
+[forces]
+hold_pose = { stiffness = 2e4, damping = 2e3 }
+[environment]
+feet = true
+[simulation]
+duration = 0.3
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    ok(&["run", s(&file), "-o", s(&out)]);
+    let (header, rows) = read_csv(&out.join("trajectory.csv"));
+    for c in ["grf_foot_r_z", "cop_foot_l_x", "free_moment_foot_r", "contact_heel_r", "max_penetration"] {
+        assert!(header.iter().any(|h| h == c), "no column `{c}`");
+    }
+    let z = header.iter().position(|h| h == "grf_foot_r_z").unwrap();
+    assert_eq!(rows[0][z], 0.0, "in the air at the start");
+    assert!(rows.last().unwrap()[z] > 100.0, "standing on the right foot at the end");
+    // the centre of pressure lies on the ground plane, z = 0
+    let cz = header.iter().position(|h| h == "cop_foot_r_z").unwrap();
+    for r in rows.iter().filter(|r| r[z] > 1.0) {
+        assert!(r[cz].abs() < 1e-12, "CoP {} m off the ground", r[cz]);
+    }
+    let stats: Value = serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
+    let events = stats["contact_events"].as_array().unwrap();
+    assert!(events.iter().any(|e| e["contact"] == "heel_r" && e["from"] == "open" && e["to"] == "stick"), "{events:?}");
+}

@@ -466,7 +466,47 @@ rate = 500.0
     let bad = text.replace("friction = 0.9", "friction = -1.0");
     let err = Scenario::from_spec(&parse(&bad).unwrap(), std::path::Path::new(".")).unwrap_err().to_string();
     assert!(err.contains("environment.contact.friction"), "{err}");
+    let bad = text.replace("feet = true", "feet = true\nsites = [\"heel_r\"]");
+    let err = Scenario::from_spec(&parse(&bad).unwrap(), std::path::Path::new(".")).unwrap_err().to_string();
+    assert!(err.contains("two contacts are named `heel_r`"), "{err}");
     let bad = text.replace("feet = true", "feet = true\nfloor = 1");
     let err = parse(&bad).unwrap_err().to_string();
     assert!(err.contains("floor"), "{err}");
+}
+
+#[test]
+fn contact_forces_reduce_to_the_generalized_forces_rnea_gives() {
+    // τ_c = Σ Jᵢᵀ φᵢ by the contacts' backward pass equals
+    // RNEA(q, v, a) − RNEA(q, v, a; the same wrenches applied)
+    use humdyn::algorithms::{ExternalWrench, rnea, rnea_with_external};
+    use humdyn::human::{HumanOptions, Sex, human};
+    let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
+    let mut env = Environment::new();
+    let ground = env.add_ground(0.8, Vector3::new(0.1, -0.05, 1.0));
+    env.add_human_feet(&model, ground, CompliantLaw::default()).unwrap();
+    let mut contacts = Contacts::new(&model, env).unwrap();
+    let mut rng = <rand_pcg::Pcg64 as rand::SeedableRng>::seed_from_u64(3);
+    let (q, v, a) = common::random_state(&model, &mut rng);
+    let mut q = q.as_slice().to_vec();
+    let standing = model.pose("standing").unwrap();
+    q[..7].copy_from_slice(&standing[..7]);
+    contacts.engage(&model, &q, v.as_slice());
+    let mut tau = vec![0.0; model.nv()];
+    contacts.add_forces(&model, &q, v.as_slice(), &mut tau);
+    let wrenches: Vec<ExternalWrench> = contacts
+        .environment()
+        .contacts
+        .iter()
+        .zip(contacts.reactions())
+        .map(|(c, r)| ExternalWrench::world(c.body, r.touch.point, r.force, Vector3::zeros()))
+        .collect();
+    let closed = contacts.status().iter().filter(|s| s.is_closed()).count();
+    let mut data = model.data();
+    let free = rnea(&model, &mut data, &q, v.as_slice(), a.as_slice()).unwrap().clone();
+    let loaded = rnea_with_external(&model, &mut data, &q, v.as_slice(), a.as_slice(), &wrenches).unwrap().clone();
+    let scale = tau.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let err = tau.iter().zip(free.iter().zip(loaded.iter())).fold(0.0f64, |m, (t, (f, l))| m.max((t - (f - l)).abs()));
+    println!("{closed} closed foot contacts: generalized forces agree with RNEA to {err:.2e} (largest {scale:.1})");
+    assert!(closed > 0 && scale > 1.0);
+    assert!(err < 1e-10 * scale, "{err}");
 }

@@ -207,6 +207,9 @@ fn stats_json(model: &Model, s: &Settings, source: &str, out: &Outcome, wall: f6
         "events": st.events,
         "limit_events": out.limit_events,
         "reparameterizations": out.reparameterizations,
+        "contact_events": out.contact_events.iter().map(|e| json!({
+            "t": e.t, "contact": e.contact, "from": e.from.name(), "to": e.to.name()
+        })).collect::<Vec<_>>(),
         "projections": st.projections,
         "restarts": st.restarts,
         "h_min": st.h_min_used,
@@ -223,7 +226,7 @@ fn stats_json(model: &Model, s: &Settings, source: &str, out: &Outcome, wall: f6
 /// A few lines for the terminal.
 fn summary(v: &Value) -> String {
     format!(
-        "{} / {} / {}: {} s in {:.3} s ({:.2}× real time)\n  steps {} (rejected {}, convergence failures {}), evaluations {}, factorizations {}, events {} (limits {}, re-parameterisations {})\n  energy {:.6} J → {:.6} J, constraint drift {:.2e}",
+        "{} / {} / {}: {} s in {:.3} s ({:.2}× real time)\n  steps {} (rejected {}, convergence failures {}), evaluations {}, factorizations {}, events {} (limits {}, re-parameterisations {}, contact changes {})\n  energy {:.6} J → {:.6} J, constraint drift {:.2e}",
         v["model"].as_str().unwrap_or(""),
         v["formulation"].as_str().unwrap_or(""),
         v["integrator"].as_str().unwrap_or(""),
@@ -238,6 +241,7 @@ fn summary(v: &Value) -> String {
         v["events"],
         v["limit_events"],
         v["reparameterizations"],
+        v["contact_events"].as_array().map_or(0, Vec::len),
         v["initial_energy"].as_f64().unwrap_or(f64::NAN),
         v["final_energy"].as_f64().unwrap_or(f64::NAN),
         v["max_constraint_drift"].as_f64().unwrap_or(f64::NAN),

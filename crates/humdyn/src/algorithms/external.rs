@@ -1,6 +1,7 @@
 //! External wrenches applied to bodies (paper 000's reactions `F_R`, `M_R`):
 //! a force through a point plus a free moment, given in world or body
-//! coordinates, and their reduction to world spatial forces.
+//! coordinates, their reduction to world spatial forces, and to
+//! generalized forces.
 
 use crate::data::Data;
 use crate::error::Error;
@@ -71,5 +72,23 @@ pub(crate) fn accumulate<S: Real>(data: &mut Data<S>, wrenches: &[ExternalWrench
             }
         };
         data.f_ext[w.body] += f;
+    }
+}
+
+/// `τ += Σ_i J_iᵀ φ_i` (nv) of world spatial forces `f` (one per body, at
+/// the world origin), by one backward pass: `τ_k += S_kᵀ Σ_{b ⪰ body(k)} f_b`
+/// (`f` is summed over subtrees in place). `data.cdof` must hold the
+/// current world motion subspaces.
+pub(crate) fn generalized_forces<S: Real>(model: &Model<S>, data: &Data<S>, f: &mut [Force<S>], tau: &mut [S]) {
+    for i in (1..model.nbodies()).rev() {
+        let fi = f[i];
+        let iv = model.idx_v(i);
+        for k in iv..iv + model.nv_of(i) {
+            tau[k] += data.cdof[k].dot(&fi);
+        }
+        let p = model.parents()[i];
+        if p != 0 {
+            f[p] += fi;
+        }
     }
 }

@@ -23,7 +23,7 @@ mod centroidal;
 mod coupled;
 mod crba;
 mod energy;
-mod external;
+pub(crate) mod external;
 mod jacobian;
 pub(crate) mod kinematics;
 mod limits;

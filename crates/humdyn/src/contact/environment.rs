@@ -90,6 +90,9 @@ pub enum EnvironmentError {
         /// What is expected.
         expected: &'static str,
     },
+    /// Two contacts with one name (they name output columns).
+    #[error("two contacts are named `{0}`")]
+    Duplicate(String),
     /// An index is out of range.
     #[error("{item}: {what} {index} does not exist (there are {count})")]
     Index {
@@ -203,8 +206,9 @@ impl Environment {
                 Geometry::Box { .. } => continue,
             };
             let name = model.body_names()[s.body].clone();
+            let same = self.contacts.iter().filter(|c| c.name.starts_with(&format!("{name}_shape"))).count();
             self.contacts.push(Contact {
-                name: format!("{name}_shape"),
+                name: if same == 0 { format!("{name}_shape") } else { format!("{name}_shape_{same}") },
                 body: s.body,
                 placement: s.placement,
                 shape,
@@ -264,8 +268,11 @@ impl Environment {
                 )?;
             }
         }
-        for c in &self.contacts {
+        for (k, c) in self.contacts.iter().enumerate() {
             let item = format!("contact `{}`", c.name);
+            if self.contacts[..k].iter().any(|o| o.name == c.name) {
+                return Err(EnvironmentError::Duplicate(c.name.clone()));
+            }
             index(&item, "body", c.body, nb)?;
             index(&item, "surface", c.surface, self.surfaces.len())?;
             if c.body == self.surfaces[c.surface].body {

@@ -11,10 +11,11 @@
 //!   ellipsoid of semi-axes `A = diag(a)` and world rotation `R`,
 //!   `x = c − R A² Rᵀ n / ‖A Rᵀ n‖`, and the depth is `(p₀ − x) · n`.
 //! - Shape against a sphere of centre `s` and radius `r`: the normal is the
-//!   unit vector from the nearest sphere point towards the shape; for a
-//!   point or sphere shape of centre `c`, `n = (c − s)/‖c − s‖`, the
-//!   deepest point `x = c − ρ n` (ρ the shape's radius) and the depth
-//!   `r + ρ − ‖c − s‖`.
+//!   sphere's outward normal towards the shape; for a point or sphere
+//!   shape of centre `c`, `n = (c − s)/‖c − s‖`, the deepest point
+//!   `x = c − ρ n` (ρ the shape's radius) and the depth `r + ρ − ‖c − s‖`;
+//!   for an ellipsoid, `x` is its point nearest to `s` (Eberly's root of
+//!   one scalar equation), `n = (x − s)/‖x − s‖`, depth `r − ‖x − s‖`.
 //!
 //! The rate of the depth is `−(v_A(x) − v_B(x)) · n` for every pair (the
 //! support point's own sliding over the shape does not change it), which
@@ -94,16 +95,6 @@ impl ContactShape {
             }
         }
     }
-
-    /// The radius of a point or sphere (0 for a point); `None` for an
-    /// ellipsoid.
-    fn radius(&self) -> Option<f64> {
-        match self {
-            ContactShape::Point => Some(0.0),
-            ContactShape::Sphere { radius } => Some(*radius),
-            ContactShape::Ellipsoid { .. } => None,
-        }
-    }
 }
 
 /// Where `shape` at world pose `shape_pose` touches `surface` at world
@@ -122,33 +113,61 @@ pub fn touch(
         }
         SurfaceShape::Sphere { radius } => {
             let s = surface_pose.trans;
-            match shape.radius() {
-                Some(rho) => {
+            match shape {
+                ContactShape::Point | ContactShape::Sphere { .. } => {
+                    let rho = if let ContactShape::Sphere { radius } = shape { *radius } else { 0.0 };
                     let d = shape_pose.trans - s;
                     let dist = d.norm();
                     let n = if dist > 0.0 { d / dist } else { Vector3::z() };
                     Touch { point: shape_pose.trans - n * rho, normal: n, depth: radius + rho - dist }
                 }
-                None => {
-                    // an ellipsoid against a sphere: the support point
-                    // towards the sphere's centre, refined by fixed-point
-                    // iteration on the normal (converges for the moderate
-                    // curvatures of segment shapes against a ball)
-                    let mut n = (shape_pose.trans - s).try_normalize(0.0).unwrap_or(Vector3::z());
-                    let mut x = shape.support(shape_pose, &(-n));
-                    for _ in 0..50 {
-                        let next = (x - s).try_normalize(0.0).unwrap_or(n);
-                        if (next - n).norm() < 1e-14 {
-                            break;
-                        }
-                        n = next;
-                        x = shape.support(shape_pose, &(-n));
-                    }
-                    Touch { point: x, normal: n, depth: radius - (x - s).norm() }
+                ContactShape::Ellipsoid { semi_axes } => {
+                    let (x, inside) = nearest_on_ellipsoid(semi_axes, shape_pose, &s);
+                    let d = x - s;
+                    let dist = d.norm();
+                    // outside: the ball's outward normal through the
+                    // nearest point; inside (beyond any sane bound): the
+                    // way out of the ellipsoid past that point
+                    let n = if dist > 0.0 { if inside { -d / dist } else { d / dist } } else { Vector3::z() };
+                    let depth = if inside { radius + dist } else { radius - dist };
+                    Touch { point: x, normal: n, depth }
                 }
             }
         }
     }
+}
+
+/// The point of the ellipsoid (semi-axes `a`, world pose `pose`) nearest
+/// to the world point `p`, and whether `p` is inside it. In the
+/// ellipsoid's frame the nearest point is `x_i = a_i² p_i / (t + a_i²)`
+/// with `t` the root of `Σ a_i² p_i² / (t + a_i²)² = 1` (Eberly,
+/// *Distance from a point to an ellipse, an ellipsoid, or a
+/// hyperellipsoid*, 2013), found by safeguarded Newton iteration.
+fn nearest_on_ellipsoid(a: &Vector3<f64>, pose: &Transform<f64>, p: &Vector3<f64>) -> (Vector3<f64>, bool) {
+    let pl = pose.inv_act_point(p);
+    let a2 = a.component_mul(a);
+    let f = |t: f64| (0..3).map(|i| (a[i] * pl[i] / (t + a2[i])).powi(2)).sum::<f64>() - 1.0;
+    let df = |t: f64| (0..3).map(|i| -2.0 * (a[i] * pl[i]).powi(2) / (t + a2[i]).powi(3)).sum::<f64>();
+    let inside = f(0.0) < 0.0;
+    // f decreases on (−min a², ∞): bracket the root, then Newton kept
+    // inside the bracket
+    let (mut lo, mut hi) = if inside { (-a2.min(), 0.0) } else { (0.0, a.max() * pl.norm() + 1.0) };
+    let mut t = if inside { 0.5 * lo } else { 0.0 };
+    for _ in 0..200 {
+        let ft = f(t);
+        if ft > 0.0 {
+            lo = t
+        } else {
+            hi = t
+        }
+        let next = t - ft / df(t);
+        t = if next > lo && next < hi && next.is_finite() { next } else { 0.5 * (lo + hi) };
+        if (hi - lo) <= 1e-15 * (1.0 + t.abs()) || ft.abs() < 1e-15 {
+            break;
+        }
+    }
+    let xl = Vector3::new(a2.x * pl.x / (t + a2.x), a2.y * pl.y / (t + a2.y), a2.z * pl.z / (t + a2.z));
+    (pose.act_point(&xl), inside)
 }
 
 #[cfg(test)]
@@ -179,6 +198,28 @@ mod tests {
         // the point is on the ellipsoid
         let l = pose.inv_act_point(&t.point).component_div(&semi_axes);
         assert!((l.norm() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ellipsoid_against_a_sphere_matches_a_brute_force_search() {
+        let semi_axes = Vector3::new(0.2, 0.06, 0.05);
+        let shape = ContactShape::Ellipsoid { semi_axes };
+        let rot = *Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(0.2, 1.0, 0.4)), 0.7).matrix();
+        let pose = Transform::new(rot, Vector3::new(0.05, 0.02, 0.3));
+        let ball = Transform::from_translation(Vector3::new(0.0, 0.0, 0.11));
+        let t = touch(&shape, &pose, &SurfaceShape::Sphere { radius: 0.11 }, &ball);
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..800 {
+            for j in 0..400 {
+                let (th, ph) = (i as f64 / 800.0 * std::f64::consts::TAU, j as f64 / 399.0 * std::f64::consts::PI);
+                let p = Vector3::new(ph.sin() * th.cos(), ph.sin() * th.sin(), ph.cos()).component_mul(&semi_axes);
+                best = best.max(0.11 - (pose.act_point(&p) - ball.trans).norm());
+            }
+        }
+        assert!((t.depth - best).abs() < 1e-4, "{} vs {best}", t.depth);
+        assert!(t.depth >= best - 1e-12);
+        // the normal points from the ball's centre through the point
+        assert!(((t.point - ball.trans).normalize() - t.normal).norm() < 1e-12);
     }
 
     #[test]

@@ -16,6 +16,7 @@ use super::environment::Environment;
 use super::geometry::{Touch, touch};
 use super::law::CompliantLaw;
 use crate::Data;
+use crate::algorithms::external::generalized_forces;
 use crate::algorithms::kinematics::{position_step, velocity_step};
 use crate::model::Model;
 use crate::spatial::{Force, Transform};
@@ -46,6 +47,15 @@ impl ContactStatus {
             ContactStatus::Open => 0,
             ContactStatus::Stick { .. } => 1,
             ContactStatus::Slip { .. } => 2,
+        }
+    }
+
+    /// `open`, `stick` or `slip` (as output files name it).
+    pub fn name(&self) -> &'static str {
+        match self {
+            ContactStatus::Open => "open",
+            ContactStatus::Stick { .. } => "stick",
+            ContactStatus::Slip { .. } => "slip",
         }
     }
 
@@ -436,22 +446,5 @@ impl Contacts {
             }
         }
         e
-    }
-}
-
-/// `τ += Σ_k S_kᵀ f_subtree(k)`: the generalized forces of the world
-/// spatial forces `f` (one per body, at the world origin; summed over
-/// subtrees in place). `data` holds the current world motion subspaces.
-pub(crate) fn generalized_forces(model: &Model, data: &Data, f: &mut [Force<f64>], tau: &mut [f64]) {
-    for i in (1..model.nbodies()).rev() {
-        let fi = f[i];
-        let iv = model.idx_v(i);
-        for k in iv..iv + model.nv_of(i) {
-            tau[k] += data.cdof[k].dot(&fi);
-        }
-        let p = model.parents()[i];
-        if p != 0 {
-            f[p] += fi;
-        }
     }
 }

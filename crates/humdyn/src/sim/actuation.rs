@@ -46,7 +46,7 @@ impl Actuation {
     /// of spring joints keep their own springs. `q ⊖ q_ref` is each
     /// joint's `difference` (the rotation vector for quaternions).
     pub fn hold_pose(model: &Model, q_ref: Vec<f64>, stiffness: f64, damping: f64) -> Self {
-        let mut held = vec![]; // (body, idx_q, idx_v, nq, rotational nv)
+        let mut held = vec![]; // (joint type, idx_q, idx_v, rotational nv)
         for i in 1..model.nbodies() {
             let kind = model.joint(i).kind();
             let nv_rot = match kind {
@@ -55,17 +55,15 @@ impl Actuation {
                 _ => kind.nv(),
             };
             if nv_rot > 0 {
-                held.push((i, model.idx_q(i), model.idx_v(i), kind.nq(), nv_rot));
+                held.push((kind.clone(), model.idx_q(i), model.idx_v(i), nv_rot));
             }
         }
-        let model = model.clone();
         let mut diff = [0.0; 6];
         Actuation::Function(Box::new(move |_t, q, v, tau| {
-            for &(i, iq, iv, nq, nr) in &held {
-                let kind = model.joint(i).kind();
-                let nv = kind.nv();
-                kind.difference(&q_ref[iq..iq + nq], &q[iq..iq + nq], &mut diff[..nv]);
-                for k in 0..nr {
+            for (kind, iq, iv, nr) in &held {
+                let (iq, iv, nq) = (*iq, *iv, kind.nq());
+                kind.difference(&q_ref[iq..iq + nq], &q[iq..iq + nq], &mut diff[..kind.nv()]);
+                for k in 0..*nr {
                     tau[iv + k] -= stiffness * diff[k] + damping * v[iv + k];
                 }
             }

@@ -1,9 +1,10 @@
 //! The joint-space force model both formulations share: joint springs
 //! and damping (paper 001's soft tissue), joint limits, the applied
 //! forces and the compliant contacts' reactions (`Σ J_iᵀ φ_i`), as
-//! generalized forces `τ(t, q, v)` (nv) of the reduced coordinates. The body-coordinate formulation recovers `(q, v)` from its
-//! own coordinates and applies the same `τ` as joint wrenches, so both see
-//! one force model.
+//! generalized forces `τ(t, q, v)` (nv) of the reduced coordinates. The
+//! body-coordinate formulation recovers `(q, v)` from its own coordinates
+//! and applies the same `τ` as joint wrenches, so both see one force
+//! model.
 
 use super::actuation::Actuation;
 use crate::algorithms::{

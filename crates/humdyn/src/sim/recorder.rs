@@ -124,13 +124,32 @@ pub(crate) struct Recorder {
     pub(crate) recording: Recording,
     data: Data,
     row: Vec<f64>,
+    /// Per contact, the index of its group in the group columns.
+    group_of: Vec<Option<usize>>,
+    /// Per group column block: the summed force, moment about the first
+    /// contact's surface point, and that point and normal.
+    groups: Vec<GroupSum>,
+}
+
+/// A contact group's reactions, summed.
+#[derive(Clone, Copy, Debug)]
+struct GroupSum {
+    force: Vector3<f64>,
+    moment: Vector3<f64>,
+    plane: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
 impl Recorder {
     pub(crate) fn new(model: &Model, forces: &JointForces) -> Self {
-        let recording = Recording::new(model, forces.contacts.as_ref().map(Contacts::environment));
+        let env = forces.contacts.as_ref().map(Contacts::environment);
+        let recording = Recording::new(model, env);
         let n = recording.columns.len();
-        Recorder { recording, data: model.data(), row: vec![0.0; n] }
+        let names = env.map(Environment::groups).unwrap_or_default();
+        let group_of = env.map_or(vec![], |e| {
+            e.contacts.iter().map(|c| c.group.as_ref().and_then(|g| names.iter().position(|n| n == g))).collect()
+        });
+        let empty = GroupSum { force: Vector3::zeros(), moment: Vector3::zeros(), plane: None };
+        Recorder { recording, data: model.data(), row: vec![0.0; n], group_of, groups: vec![empty; names.len()] }
     }
 
     /// Appends the sample at `t` of the reduced state `(q, v)`.
@@ -160,38 +179,39 @@ impl Recorder {
         r[c..c + 3].copy_from_slice(com.as_slice());
         c += 3;
         if let Some(contacts) = &forces.contacts {
-            contact_columns(contacts, &mut r[c..]);
+            contact_columns(contacts, &self.group_of, &mut self.groups, &mut r[c..]);
         }
         self.recording.values.extend_from_slice(r);
     }
 }
 
-/// The contact columns of [`Recording`] from the contacts' reactions.
-fn contact_columns(contacts: &Contacts, r: &mut [f64]) {
-    let env = contacts.environment();
+/// The contact columns of [`Recording`] from the contacts' reactions
+/// (`group_of`: each contact's group; `groups`: one work slot per group).
+fn contact_columns(contacts: &Contacts, group_of: &[Option<usize>], groups: &mut [GroupSum], r: &mut [f64]) {
+    for g in groups.iter_mut() {
+        *g = GroupSum { force: Vector3::zeros(), moment: Vector3::zeros(), plane: None };
+    }
+    for (rc, g) in contacts.reactions().iter().zip(group_of) {
+        let Some(g) = g.map(|g| &mut groups[g]) else { continue };
+        // the surface point under (or over) the contact: every point of a
+        // group's plane surface gives the same plane
+        let on_surface = rc.touch.point + rc.touch.normal * rc.touch.depth;
+        let (p0, _) = *g.plane.get_or_insert((on_surface, rc.touch.normal));
+        g.force += rc.force;
+        g.moment += (rc.touch.point - p0).cross(&rc.force);
+    }
     let mut c = 0;
-    for g in env.groups() {
-        let mut force = Vector3::zeros();
-        let mut moment = Vector3::zeros();
-        let mut plane: Option<(Vector3<f64>, Vector3<f64>)> = None;
-        for (k, rc) in contacts.reactions().iter().enumerate() {
-            if env.contacts[k].group.as_deref() != Some(g.as_str()) {
-                continue;
-            }
-            let p0 = *plane.get_or_insert((rc.touch.point, rc.touch.normal));
-            force += rc.force;
-            moment += (rc.touch.point - p0.0).cross(&rc.force);
-        }
-        // the centre of pressure on the plane through the first contact
-        // point with its normal: ρ = (n × M)/(n · F), free moment (M − ρ × F) · n
-        let (cop, free) = match plane {
-            Some((p0, n)) if force.dot(&n).abs() > 1e-9 => {
-                let rho = n.cross(&moment) / n.dot(&force);
-                (p0 + rho, (moment - rho.cross(&force)).dot(&n))
+    for g in groups.iter() {
+        // the centre of pressure on the surface plane: ρ = (n × M)/(n · F),
+        // free moment (M − ρ × F) · n
+        let (cop, free) = match g.plane {
+            Some((p0, n)) if g.force.dot(&n).abs() > 1e-9 => {
+                let rho = n.cross(&g.moment) / n.dot(&g.force);
+                (p0 + rho, (g.moment - rho.cross(&g.force)).dot(&n))
             }
             _ => (Vector3::repeat(f64::NAN), 0.0),
         };
-        r[c..c + 3].copy_from_slice(force.as_slice());
+        r[c..c + 3].copy_from_slice(g.force.as_slice());
         r[c + 3..c + 6].copy_from_slice(cop.as_slice());
         r[c + 6] = free;
         c += 7;

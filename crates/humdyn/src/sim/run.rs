@@ -523,7 +523,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
         }
         if sys.forces().contacts.is_some() {
             int.interpolate(t, &mut y).map_err(fail(t))?;
-            check_penetration(sys, &model, t, &y)?;
+            check_penetration(sys, &model, t, &y, &mut out.q, &mut out.v)?;
         }
         let stats = int.stats();
         progress(&Progress {
@@ -544,12 +544,19 @@ fn drive<S: Simulated, I: Integrator<S>>(
 }
 
 /// Stops the run when a contact is deeper than the environment's bound.
-fn check_penetration<S: Simulated>(sys: &mut S, model: &Model, t: f64, y: &[f64]) -> Result<(), SimError> {
-    let (mut q, mut v) = (vec![0.0; model.nq()], vec![0.0; model.nv()]);
-    sys.reduced(y, &mut q, &mut v);
+/// `q`, `v`: work space (nq, nv).
+fn check_penetration<S: Simulated>(
+    sys: &mut S,
+    model: &Model,
+    t: f64,
+    y: &[f64],
+    q: &mut [f64],
+    v: &mut [f64],
+) -> Result<(), SimError> {
+    sys.reduced(y, q, v);
     let Some(contacts) = sys.forces_mut().contacts.as_mut() else { return Ok(()) };
     let bound = contacts.environment().penetration_bound;
-    match contacts.max_penetration(model, &q, &v) {
+    match contacts.max_penetration(model, q, v) {
         (depth, Some(k)) if depth > bound => {
             let (touch, vel) = contacts.touch(k);
             Err(SimError::Penetration {
