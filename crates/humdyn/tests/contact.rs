@@ -4,21 +4,14 @@
 
 mod common;
 
+use common::bodies::{ball_model, block_on_ground};
+
 use humdyn::Model;
-use humdyn::contact::{CompliantLaw, ContactShape, Contacts, Environment, add_ball};
+use humdyn::contact::{CompliantLaw, ContactShape, Contacts, Environment};
 use humdyn::model::{ModelBuilder, ModelSpec};
 use humdyn::sim::{Formulation, IntegratorKind, JointForces, Outcome, Settings, simulate};
 use humdyn::spatial::Transform;
 use nalgebra::Vector3;
-
-/// A solid ball of mass `m` and radius `r`, its centre at `z`.
-fn ball_model(m: f64, r: f64, z: f64, gravity: f64) -> Model {
-    let mut spec = ModelSpec::new("ball");
-    spec.gravity = Vector3::new(0.0, 0.0, -gravity);
-    add_ball(&mut spec, "ball", m, r, Vector3::new(0.0, 0.0, z));
-    spec.poses.clear();
-    ModelBuilder::from_spec(spec).build().expect("ball model")
-}
 
 /// The ball's sphere against a ground plane at height 0.
 fn ball_on_ground(model: &Model, r: f64, law: CompliantLaw, normal: Vector3<f64>) -> JointForces {
@@ -30,7 +23,7 @@ fn ball_on_ground(model: &Model, r: f64, law: CompliantLaw, normal: Vector3<f64>
         placement: Transform::identity(),
         shape: ContactShape::Sphere { radius: r },
         surface: ground,
-        law,
+        law: law.into(),
         group: Some("ball".into()),
     });
     let mut forces = JointForces::new(model);
@@ -82,47 +75,6 @@ fn a_compliant_ball_rebounds_at_the_hunt_crossley_speed() {
             assert_eq!(out.contact_events.len(), 2, "touchdown and lift-off");
         }
     }
-}
-
-/// A block of mass `m` with half extents `(a, b, h)` on four corner point
-/// contacts, gravity `g` (world).
-fn block_on_ground(m: f64, half: Vector3<f64>, g: Vector3<f64>, law: CompliantLaw) -> (Model, JointForces) {
-    use humdyn::model::{BodySpec, JointType};
-    let mut spec = ModelSpec::new("block");
-    spec.gravity = g;
-    let inertia = nalgebra::Matrix3::from_diagonal(&Vector3::new(
-        half.y * half.y + half.z * half.z,
-        half.x * half.x + half.z * half.z,
-        half.x * half.x + half.y * half.y,
-    )) * (m / 3.0);
-    spec.bodies.push(BodySpec::new(
-        "block",
-        "world",
-        "block",
-        JointType::Free,
-        Transform::identity(),
-        m,
-        Vector3::zeros(),
-        inertia,
-    ));
-    let model = ModelBuilder::from_spec(spec).build().expect("block");
-    let mut env = Environment::new();
-    let ground = env.add_ground(0.0, Vector3::z());
-    for (k, (sx, sy)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].into_iter().enumerate() {
-        env.add_contact(humdyn::contact::Contact {
-            name: format!("corner_{k}"),
-            body: 1,
-            placement: Transform::from_translation(Vector3::new(sx * half.x, sy * half.y, -half.z)),
-            shape: ContactShape::Point,
-            surface: ground,
-            law,
-            group: Some("block".into()),
-        });
-    }
-    let mut forces = JointForces::new(&model);
-    forces.damping = false;
-    forces.contacts = Some(Contacts::new(&model, env).expect("environment"));
-    (model, forces)
 }
 
 /// The resting depth of `n` equal point contacts under weight `w`.
@@ -376,7 +328,7 @@ fn mass_on_bed(m: f64, damping: f64) -> (Model, JointForces, f64) {
         placement: Transform::identity(),
         shape: ContactShape::Point,
         surface: top,
-        law,
+        law: law.into(),
         group: Some("mass".into()),
     });
     let mut forces = JointForces::new(&model);

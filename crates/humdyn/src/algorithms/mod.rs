@@ -24,7 +24,7 @@ mod coupled;
 mod crba;
 mod energy;
 pub(crate) mod external;
-mod jacobian;
+pub(crate) mod jacobian;
 pub(crate) mod kinematics;
 mod limits;
 mod nle;

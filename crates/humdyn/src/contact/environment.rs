@@ -10,7 +10,7 @@
 //! so that every formulation simulates them with the body.
 
 use super::geometry::{ContactShape, SurfaceShape};
-use super::law::CompliantLaw;
+use super::law::ContactLaw;
 use crate::Model;
 use crate::model::{BodySpec, Geometry, JointSpring, JointType, ModelSpec, PoseSpec};
 use crate::spatial::Transform;
@@ -44,26 +44,60 @@ pub struct Contact {
     /// Index of the surface in [`Environment::surfaces`].
     pub surface: usize,
     /// The law of the contact.
-    pub law: CompliantLaw,
+    pub law: ContactLaw,
     /// The group whose reactions are summed in the outputs (`foot_r`,
     /// `foot_l`, `hand_r` ...), if any.
     pub group: Option<String>,
 }
 
-/// Surfaces and contacts.
+/// How a handhold holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Grip {
+    /// The grip point stays on the handhold point; the body turns freely
+    /// about it (3 constraints).
+    Spherical,
+    /// The grip point stays on the handhold point and the body turns only
+    /// about `axis` (world, unit): a hand closed on a bar (5 constraints).
+    Revolute {
+        /// The bar's axis, world, unit.
+        axis: Vector3<f64>,
+    },
+}
+
+/// A fixed handhold (a bar, a ring) held by a point of a body: a closed
+/// chain to the world, for the whole run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Handhold {
+    /// Its name (`bar_hand_r` ...).
+    pub name: String,
+    /// The body holding it.
+    pub body: usize,
+    /// The grip point, body frame, m.
+    pub point: Vector3<f64>,
+    /// Where the handhold holds it, world, m.
+    pub anchor: Vector3<f64>,
+    /// How it holds.
+    pub grip: Grip,
+    /// A revolute grip's bar axis in the body frame (fixed at the grip).
+    pub body_axis: Vector3<f64>,
+}
+
+/// Surfaces, contacts and handholds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Environment {
     /// The surfaces.
     pub surfaces: Vec<Surface>,
     /// The contacts.
     pub contacts: Vec<Contact>,
+    /// The handholds.
+    pub handholds: Vec<Handhold>,
     /// The deepest penetration a run tolerates before it stops, m.
     pub penetration_bound: f64,
 }
 
 impl Default for Environment {
     fn default() -> Self {
-        Environment { surfaces: vec![], contacts: vec![], penetration_bound: 0.05 }
+        Environment { surfaces: vec![], contacts: vec![], handholds: vec![], penetration_bound: 0.05 }
     }
 }
 
@@ -90,9 +124,10 @@ pub enum EnvironmentError {
         /// What is expected.
         expected: &'static str,
     },
-    /// Two contacts with one name (they name output columns).
-    #[error("two contacts are named `{0}`")]
-    Duplicate(String),
+    /// Two contacts (or handholds) with one name (they name output
+    /// columns): what, and the name.
+    #[error("two {0} are named `{1}`")]
+    Duplicate(&'static str, String),
     /// An index is out of range.
     #[error("{item}: {what} {index} does not exist (there are {count})")]
     Index {
@@ -146,9 +181,10 @@ impl Environment {
         model: &Model,
         sites: &[&str],
         surface: usize,
-        law: CompliantLaw,
+        law: impl Into<ContactLaw>,
         group: Option<&str>,
     ) -> Result<&mut Self, EnvironmentError> {
+        let law = law.into();
         for s in sites {
             let f = model
                 .frame_index(s)
@@ -175,8 +211,9 @@ impl Environment {
         &mut self,
         model: &Model,
         surface: usize,
-        law: CompliantLaw,
+        law: impl Into<ContactLaw>,
     ) -> Result<&mut Self, EnvironmentError> {
+        let law = law.into();
         for side in ["r", "l"] {
             let names = ["heel", "met1", "met5", "toe"].map(|p| format!("{p}_{side}"));
             let names: Vec<&str> = names.iter().map(String::as_str).collect();
@@ -193,9 +230,10 @@ impl Environment {
         &mut self,
         model: &Model,
         surface: usize,
-        law: CompliantLaw,
+        law: impl Into<ContactLaw>,
         except: &[usize],
     ) -> &mut Self {
+        let law = law.into();
         for s in model.shapes() {
             if except.contains(&s.body) || s.body == self.surfaces.get(surface).map_or(usize::MAX, |x| x.body) {
                 continue;
@@ -218,6 +256,39 @@ impl Environment {
             });
         }
         self
+    }
+
+    /// Adds a handhold gripping `body` at the world point `anchor` (m),
+    /// by the body point that is there at `q` (the hand closes where it
+    /// is); returns its index.
+    pub fn add_handhold(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        name: impl Into<String>,
+        body: usize,
+        anchor: Vector3<f64>,
+        grip: Grip,
+    ) -> Result<usize, crate::Error> {
+        if body == 0 || body >= model.nbodies() {
+            return Err(crate::Error::Index { what: "body", index: body, count: model.nbodies() });
+        }
+        let mut data = model.data();
+        crate::algorithms::forward_kinematics(model, &mut data, q)?;
+        let x = *data.placement(body);
+        let point = x.inv_act_point(&anchor);
+        let body_axis = match grip {
+            Grip::Revolute { axis } => x.rot.transpose() * axis,
+            Grip::Spherical => Vector3::zeros(),
+        };
+        self.handholds.push(Handhold { name: name.into(), body, point, anchor, grip, body_axis });
+        Ok(self.handholds.len() - 1)
+    }
+
+    /// Whether any contact is rigid or any handhold is present: the run
+    /// then has constraints (reduced coordinates only).
+    pub fn has_constraints(&self) -> bool {
+        !self.handholds.is_empty() || self.contacts.iter().any(|c| c.law.rigid().is_some())
     }
 
     /// The group names, in order of first appearance.
@@ -271,7 +342,7 @@ impl Environment {
         for (k, c) in self.contacts.iter().enumerate() {
             let item = format!("contact `{}`", c.name);
             if self.contacts[..k].iter().any(|o| o.name == c.name) {
-                return Err(EnvironmentError::Duplicate(c.name.clone()));
+                return Err(EnvironmentError::Duplicate("contacts", c.name.clone()));
             }
             index(&item, "body", c.body, nb)?;
             index(&item, "surface", c.surface, self.surfaces.len())?;
@@ -293,6 +364,45 @@ impl Environment {
             }
             if let Err((field, value)) = c.law.check() {
                 return Err(EnvironmentError::Parameter { item, field, value, expected: "out of range" });
+            }
+            if c.law.rigid().is_some() {
+                if !matches!(c.shape, ContactShape::Point | ContactShape::Sphere { .. }) {
+                    return Err(EnvironmentError::Parameter {
+                        item,
+                        field: "shape",
+                        value: f64::NAN,
+                        expected: "a rigid contact is a point or a sphere (an ellipsoid needs the compliant law)",
+                    });
+                }
+                if !matches!(self.surfaces[c.surface].shape, SurfaceShape::Plane) {
+                    return Err(EnvironmentError::Parameter {
+                        item,
+                        field: "surface",
+                        value: c.surface as f64,
+                        expected: "a rigid contact touches a plane (a ball surface needs the compliant law)",
+                    });
+                }
+            }
+        }
+        for (k, h) in self.handholds.iter().enumerate() {
+            let item = format!("handhold `{}`", h.name);
+            if self.handholds[..k].iter().any(|o| o.name == h.name) {
+                return Err(EnvironmentError::Duplicate("handholds", h.name.clone()));
+            }
+            index(&item, "body", h.body, nb)?;
+            if h.body == 0 {
+                return Err(EnvironmentError::Parameter {
+                    item,
+                    field: "body",
+                    value: 0.0,
+                    expected: "the world cannot hold a handhold",
+                });
+            }
+            let finite = h.point.iter().chain(h.anchor.iter()).all(|x| x.is_finite());
+            param(&item, "anchor", f64::NAN, finite, "expected finite coordinates in m")?;
+            if let Grip::Revolute { axis } = h.grip {
+                let n = axis.norm();
+                param(&item, "axis", n, n.is_finite() && (n - 1.0).abs() < 1e-9, "expected a unit vector")?;
             }
         }
         Ok(())

@@ -1,5 +1,6 @@
-//! The compliant contact law: what a touching contact transmits, a force
-//! that depends on the state.
+//! The contact laws: what a touching contact transmits.
+//!
+//! [`CompliantLaw`] gives a force that depends on the state:
 //!
 //! - normal: Hunt & Crossley (1975), `f_n = k δⁿ max(0, 1 + c δ̇)` with
 //!   depth `δ ≥ 0` (m), stiffness `k` (N/mⁿ), exponent `n` (3/2 for
@@ -35,6 +36,106 @@
 //! has a tangential natural frequency `√(g/ℓ)/2π` ≈ 16 Hz and damping
 //! ratio `T √(g/ℓ)/2` ≈ 1 (critical: a load applied at once does not
 //! overshoot into slipping).
+
+/// The law of one contact: compliant (a force of the state) or rigid (a
+/// unilateral constraint with impacts).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ContactLaw {
+    /// Hunt–Crossley and regularised Coulomb friction.
+    Compliant(CompliantLaw),
+    /// A unilateral constraint, Coulomb friction and Newton restitution.
+    Rigid(RigidLaw),
+}
+
+impl ContactLaw {
+    /// The compliant law, if the contact is compliant.
+    pub fn compliant(&self) -> Option<&CompliantLaw> {
+        match self {
+            ContactLaw::Compliant(l) => Some(l),
+            ContactLaw::Rigid(_) => None,
+        }
+    }
+
+    /// The rigid law, if the contact is rigid.
+    pub fn rigid(&self) -> Option<&RigidLaw> {
+        match self {
+            ContactLaw::Rigid(l) => Some(l),
+            ContactLaw::Compliant(_) => None,
+        }
+    }
+
+    /// The friction coefficient `μ`.
+    pub fn friction(&self) -> f64 {
+        match self {
+            ContactLaw::Compliant(l) => l.friction,
+            ContactLaw::Rigid(l) => l.friction,
+        }
+    }
+
+    /// Checks every parameter; the error names it.
+    pub fn check(&self) -> Result<(), (&'static str, f64)> {
+        match self {
+            ContactLaw::Compliant(l) => l.check(),
+            ContactLaw::Rigid(l) => l.check(),
+        }
+    }
+}
+
+impl From<CompliantLaw> for ContactLaw {
+    fn from(l: CompliantLaw) -> Self {
+        ContactLaw::Compliant(l)
+    }
+}
+
+impl From<RigidLaw> for ContactLaw {
+    fn from(l: RigidLaw) -> Self {
+        ContactLaw::Rigid(l)
+    }
+}
+
+/// The rigid law: the contact is a unilateral constraint (gap `≥ 0`,
+/// normal force `λ_n ≥ 0`, one of them zero) with Coulomb friction
+/// (`‖λ_t‖ ≤ μ λ_n`: sticking contacts hold, slipping ones feel
+/// `−μ λ_n u` along their sliding direction `u`). At touchdown the
+/// velocities jump by the impact map `H (v⁺ − v⁻) = Jᵀ Λ` with Newton's
+/// restitution `v_n⁺ ≥ −e v_n⁻` and the impulse in the friction cone (see
+/// [`crate::contact::impact`]); a contact that leaves slower than the
+/// capture velocity stays closed (it ends the infinite sequence of ever
+/// smaller bounces of `0 < e < 1` after finitely many). Scenario files give
+/// it by these field names, each defaulting as here.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RigidLaw {
+    /// Coefficient of restitution `e` (0: plastic, 1: elastic).
+    pub restitution: f64,
+    /// Friction coefficient `μ`.
+    pub friction: f64,
+    /// A contact whose normal velocity after an impact is below this stays
+    /// closed, m/s.
+    pub capture_velocity: f64,
+}
+
+impl Default for RigidLaw {
+    fn default() -> Self {
+        RigidLaw { restitution: 0.0, friction: 0.8, capture_velocity: 0.01 }
+    }
+}
+
+impl RigidLaw {
+    /// Checks every parameter; the error names it.
+    pub fn check(&self) -> Result<(), (&'static str, f64)> {
+        let r = self.restitution;
+        if !(0.0..=1.0).contains(&r) {
+            return Err(("restitution", r));
+        }
+        for (name, x) in [("friction", self.friction), ("capture_velocity", self.capture_velocity)] {
+            if !x.is_finite() || x < 0.0 {
+                return Err((name, x));
+            }
+        }
+        Ok(())
+    }
+}
 
 /// The compliant law (see the module docs for the equations). Scenario
 /// files give it by these field names, each defaulting as here.

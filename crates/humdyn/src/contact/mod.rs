@@ -8,14 +8,21 @@
 //!   stiction);
 //! - [`environment`]: surfaces, contacts, and the bodies an environment
 //!   adds to a model (a trampoline bed, a ball);
-//! - [`set`]: the contacts at run time — statuses, forces, events.
+//! - [`set`]: the contacts at run time — statuses, forces, events;
+//! - [`constraint`]: the rows of rigid contacts and handholds for the
+//!   constrained dynamics;
+//! - [`impact`]: the impact map when a rigid contact closes.
 
+pub(crate) mod constraint;
 pub mod environment;
 pub mod geometry;
+pub(crate) mod impact;
 pub mod law;
 pub mod set;
 
-pub use environment::{Contact, Environment, EnvironmentError, Surface, TrampolineBed, add_ball, add_trampoline_bed};
+pub use environment::{
+    Contact, Environment, EnvironmentError, Grip, Handhold, Surface, TrampolineBed, add_ball, add_trampoline_bed,
+};
 pub use geometry::{ContactShape, SurfaceShape, Touch, touch};
-pub use law::CompliantLaw;
-pub use set::{ContactReaction, ContactStatus, Contacts, StatusChange};
+pub use law::{CompliantLaw, ContactLaw, RigidLaw};
+pub use set::{ContactReaction, ContactStatus, Contacts, HoldReaction, StatusChange};

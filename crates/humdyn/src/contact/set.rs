@@ -12,12 +12,13 @@
 //! and its opposite on the surface's body; `τ_c` then follows from one
 //! backward pass over the tree, `τ_c,k = S_kᵀ Σ_{b ⪰ body(k)} f_b`.
 
+use super::constraint::{RowKind, RowSet, Rows, build};
 use super::environment::Environment;
 use super::geometry::{Touch, touch};
 use super::law::CompliantLaw;
 use crate::Data;
 use crate::algorithms::external::generalized_forces;
-use crate::algorithms::kinematics::{position_step, velocity_step};
+use crate::algorithms::kinematics::{acceleration_step, position_step, velocity_step};
 use crate::model::Model;
 use crate::spatial::{Force, Transform};
 use nalgebra::Vector3;
@@ -87,6 +88,15 @@ pub struct StatusChange {
     pub to: ContactStatus,
 }
 
+/// What a handhold transmits at the last evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HoldReaction {
+    /// The force on the holding body at the grip point, world, N.
+    pub force: Vector3<f64>,
+    /// The moment on the holding body (a revolute grip), world, N·m.
+    pub moment: Vector3<f64>,
+}
+
 /// The contacts at run time.
 #[derive(Clone, Debug)]
 pub struct Contacts {
@@ -96,6 +106,10 @@ pub struct Contacts {
     /// World spatial force on each body (then summed over subtrees).
     acc: Vec<Force<f64>>,
     reactions: Vec<ContactReaction>,
+    holds: Vec<HoldReaction>,
+    /// Work space: every contact's touch, and the constraint rows.
+    touches: Vec<Touch>,
+    rows: Rows,
 }
 
 /// Event functions per contact.
@@ -107,9 +121,15 @@ pub const DEPTH_MARGIN: f64 = 1e-9;
 /// Hysteresis of the stop of a slipping contact, m/s.
 pub const SPEED_MARGIN: f64 = 1e-9;
 
+/// Hysteresis of a rigid contact's lift-off, N.
+pub const FORCE_MARGIN: f64 = 1e-9;
+
 /// A contact that stops slipping sticks with its friction force at this
 /// fraction of the Coulomb bound.
 const STICK_INSIDE: f64 = 1.0 - 1e-6;
+
+/// A rigid contact closing slower than this sticks, m/s.
+pub(crate) const RIGID_STICK_SPEED: f64 = 1e-6;
 
 impl Contacts {
     /// The contacts of `env` on `model` (checked), all open.
@@ -121,13 +141,77 @@ impl Contacts {
             force: Vector3::zeros(),
             velocity: Vector3::zeros(),
         };
+        let rows = Rows::new(model, &env);
+        let holds = vec![HoldReaction { force: Vector3::zeros(), moment: Vector3::zeros() }; env.handholds.len()];
         Ok(Contacts {
             env,
             status: vec![ContactStatus::Open; n],
             data: model.data(),
             acc: vec![Force::zero(); model.nbodies()],
             reactions: vec![zero; n],
+            holds,
+            touches: vec![zero.touch; n],
+            rows,
         })
+    }
+
+    /// Whether the run has constraints: rigid contacts or handholds.
+    pub fn has_constraints(&self) -> bool {
+        self.env.has_constraints()
+    }
+
+    /// What each handhold transmitted at the last evaluation (one per
+    /// [`Environment::handholds`]).
+    pub fn hold_reactions(&self) -> &[HoldReaction] {
+        &self.holds
+    }
+
+    /// Builds the constraint rows of `set` at `(q, v)`: kinematics with the
+    /// accelerations at `a = 0`, every contact's touch, then the rows.
+    pub(crate) fn build_rows(&mut self, model: &Model, q: &[f64], v: &[f64], set: RowSet) {
+        let d = &mut self.data;
+        d.velocity[0] = crate::spatial::Motion::zero();
+        d.acceleration[0] = crate::spatial::Motion::zero();
+        for i in 1..model.nbodies() {
+            position_step(model, d, q, i);
+            velocity_step(model, d, v, i);
+            acceleration_step(model, d, None, i);
+        }
+        for k in 0..self.env.contacts.len() {
+            let (t, vel) = self.touch(k);
+            self.touches[k] = t;
+            if self.env.contacts[k].law.rigid().is_some() {
+                self.reactions[k].touch = t;
+                self.reactions[k].velocity = vel;
+            }
+        }
+        build(model, &mut self.data, &self.env, &self.status, &self.touches, set, &mut self.rows);
+    }
+
+    /// The rows of the last [`Self::build_rows`].
+    pub(crate) fn rows(&self) -> &Rows {
+        &self.rows
+    }
+
+    /// Sets the rigid contacts' and handholds' reactions from the
+    /// multipliers `lambda` of the last rows built (one per row).
+    pub(crate) fn set_multipliers(&mut self, lambda: &[f64]) {
+        for (k, c) in self.env.contacts.iter().enumerate() {
+            if c.law.rigid().is_some() {
+                self.reactions[k].force = Vector3::zeros();
+            }
+        }
+        for h in self.holds.iter_mut() {
+            *h = HoldReaction { force: Vector3::zeros(), moment: Vector3::zeros() };
+        }
+        let rows = &self.rows;
+        for (r, &l) in lambda.iter().enumerate().take(rows.m) {
+            match rows.kind[r] {
+                RowKind::Normal(k) | RowKind::Tangent(k, _) => self.reactions[k].force += rows.force[r] * l,
+                RowKind::Hold(h, j) if j < 3 => self.holds[h].force += rows.force[r] * l,
+                RowKind::Hold(h, _) => self.holds[h].moment += rows.force[r] * l,
+            }
+        }
     }
 
     /// The environment.
@@ -210,8 +294,14 @@ impl Contacts {
         for k in 0..self.env.contacts.len() {
             let (t, vel) = self.touch(k);
             let c = &self.env.contacts[k];
+            let Some(law) = c.law.compliant() else {
+                // a rigid contact's force comes from the constraints
+                self.reactions[k].touch = t;
+                self.reactions[k].velocity = vel;
+                continue;
+            };
             let force = if self.status[k].is_closed() {
-                self.compliant_force_of(k, &c.law, &self.status[k], &t, &vel)
+                self.compliant_force_of(k, law, &self.status[k], &t, &vel)
             } else {
                 Vector3::zeros()
             };
@@ -242,12 +332,18 @@ impl Contacts {
 
     /// The event functions at `(q, v)` into `g`, two per contact. Each is
     /// positive while the contact keeps its status and falls through zero
-    /// when it changes: open — `ε_d − δ` (touchdown at depth `ε_d`);
-    /// closed — `δ + ε_d` (lift-off at separation `ε_d`); sticking —
-    /// `μ f_n − ‖f_t‖` (slips); slipping — `v_t · u₀ + ε_v` (stops along
-    /// its first direction). The margins `ε_d` = [`DEPTH_MARGIN`] and
-    /// `ε_v` = [`SPEED_MARGIN`] keep a function that was just crossed from
-    /// reading zero at the restart.
+    /// when it changes: open — `ε_d − δ` (touchdown at depth `ε_d`; a
+    /// rigid contact moving away reads `ε_d − min(δ, 0)`, since it leaves
+    /// a rebound from its touchdown depth);
+    /// closed — `δ + ε_d` (compliant: lift-off at separation `ε_d`) or
+    /// `λ_n + ε_f` (rigid: lift-off when the normal force `λ_n` of the
+    /// last constraint solve vanishes); sticking — `μ f_n − ‖f_t‖`
+    /// (slips); slipping — `v_t · u₀ + ε_v` (stops along its first
+    /// direction). The margins `ε_d` = [`DEPTH_MARGIN`], `ε_f` =
+    /// [`FORCE_MARGIN`] and `ε_v` = [`SPEED_MARGIN`] keep a function that
+    /// was just crossed from reading zero at the restart. (The rigid
+    /// contacts' forces must be current: the constrained dynamics sets
+    /// them.)
     pub fn events(&mut self, model: &Model, q: &[f64], v: &[f64], g: &mut [f64]) {
         if g.is_empty() {
             return;
@@ -266,12 +362,23 @@ impl Contacts {
         let (t, vel) = self.touch(k);
         let c = &self.env.contacts[k];
         let status = &self.status[k];
-        let g0 = if status.is_closed() { t.depth + DEPTH_MARGIN } else { DEPTH_MARGIN - t.depth };
+        let force = |s: &ContactStatus| match c.law.compliant() {
+            Some(law) => self.compliant_force_of(k, law, s, &t, &vel),
+            None => self.reactions[k].force,
+        };
+        let g0 = match (status.is_closed(), c.law.rigid()) {
+            // a rigid contact that rebounded leaves from its touchdown
+            // depth: while it separates only a depth beyond it counts
+            (false, Some(_)) if vel.dot(&t.normal) > 0.0 => DEPTH_MARGIN - t.depth.min(0.0),
+            (false, _) => DEPTH_MARGIN - t.depth,
+            (true, None) => t.depth + DEPTH_MARGIN,
+            (true, Some(_)) => force(status).dot(&t.normal) + FORCE_MARGIN,
+        };
         let g1 = match status {
             s @ ContactStatus::Stick { .. } => {
-                let f = self.compliant_force_of(k, &c.law, s, &t, &vel);
+                let f = force(s);
                 let fnorm = f.dot(&t.normal);
-                c.law.friction * fnorm - (f - t.normal * fnorm).norm()
+                c.law.friction() * fnorm - (f - t.normal * fnorm).norm()
             }
             ContactStatus::Slip { direction } => vel.dot(direction) + SPEED_MARGIN,
             ContactStatus::Open => 1.0,
@@ -302,7 +409,8 @@ impl Contacts {
         let (t, vel) = self.touch(k);
         let c = &self.env.contacts[k];
         let vt = vel - t.normal * vel.dot(&t.normal);
-        if vt.norm() <= c.law.stiction_velocity || vt.norm() == 0.0 {
+        let slow = c.law.compliant().map_or(RIGID_STICK_SPEED, |l| l.stiction_velocity);
+        if vt.norm() <= slow || vt.norm() == 0.0 {
             self.stick_at(k, &t, Vector3::zeros())
         } else {
             ContactStatus::Slip { direction: vt.normalize() }
@@ -316,18 +424,28 @@ impl Contacts {
     }
 
     /// Sets every contact's status from the state `(q, v)` at the start of
-    /// a run: touching contacts are closed (see [`Self::closed_status`]).
+    /// a run: touching contacts are closed (see [`Self::closed_status`];
+    /// a rigid one when within [`DEPTH_MARGIN`] of its surface — the run
+    /// then removes any approaching velocity, a plastic start).
     pub fn engage(&mut self, model: &Model, q: &[f64], v: &[f64]) {
         self.status.iter_mut().for_each(|s| *s = ContactStatus::Open);
         self.kinematics(model, q, v);
-        self.settle();
+        self.settle(false);
+        // a rigid contact touching within the margin starts closed
+        for k in 0..self.env.contacts.len() {
+            if self.env.contacts[k].law.rigid().is_some() && self.touch(k).0.depth > -DEPTH_MARGIN {
+                self.status[k] = self.closed_status(k);
+            }
+        }
     }
 
     /// The transition of compliant contact `k` whose event function
     /// `which` fell through zero (kinematics current).
     fn transition(&self, k: usize, which: usize) -> ContactStatus {
         let from = self.status[k];
-        let law = self.env.contacts[k].law;
+        let Some(law) = self.env.contacts[k].law.compliant().copied() else {
+            return self.rigid_transition(k, which);
+        };
         match (which, from) {
             (0, ContactStatus::Open) => self.closed_status(k),
             (0, _) => ContactStatus::Open,
@@ -366,10 +484,36 @@ impl Contacts {
         }
     }
 
+    /// The transition of rigid contact `k` whose event function `which`
+    /// fell through zero (kinematics and forces current). A touchdown
+    /// closes it provisionally: the impact that follows decides whether it
+    /// stays closed.
+    fn rigid_transition(&self, k: usize, which: usize) -> ContactStatus {
+        let from = self.status[k];
+        match (which, from) {
+            (0, ContactStatus::Open) => self.closed_status(k),
+            (0, _) => ContactStatus::Open,
+            (1, s @ ContactStatus::Stick { .. }) => {
+                // friction reached the cone: slip against the force
+                let (t, _) = self.touch(k);
+                let f = self.reactions[k].force;
+                let ft = f - t.normal * f.dot(&t.normal);
+                ft.try_normalize(0.0).map_or(s, |u| ContactStatus::Slip { direction: -u })
+            }
+            (1, ContactStatus::Slip { .. }) => {
+                let (t, _) = self.touch(k);
+                self.stick_at(k, &t, Vector3::zeros())
+            }
+            _ => from,
+        }
+    }
+
     /// Applies every transition whose event function is not positive,
     /// until all are (at most a few sweeps: each transition arms functions
-    /// that start positive). Returns the changes.
-    fn settle(&mut self) -> Vec<StatusChange> {
+    /// that start positive). Returns the changes. With `one_rigid` it
+    /// returns after the first rigid contact's change: the constraint
+    /// forces the others' functions read must then be solved again.
+    pub(crate) fn settle(&mut self, one_rigid: bool) -> Vec<StatusChange> {
         let mut changes = vec![];
         for _ in 0..4 * EVENTS_PER_CONTACT {
             let mut changed = false;
@@ -382,6 +526,9 @@ impl Contacts {
                         self.status[k] = to;
                         changes.push(StatusChange { contact: k, from, to });
                         changed = true;
+                        if one_rigid && self.env.contacts[k].law.rigid().is_some() {
+                            return changes;
+                        }
                     }
                 }
             }
@@ -390,6 +537,26 @@ impl Contacts {
             }
         }
         changes
+    }
+
+    /// Sets rigid contact `k`'s status after an impact: open, or closed
+    /// and sticking (tangential velocity `vt`, world, below
+    /// [`RIGID_STICK_SPEED`]) or slipping along `vt`. Kinematics current.
+    pub(crate) fn close_after_impact(&mut self, k: usize, closed: bool, vt: Vector3<f64>) {
+        self.status[k] = if !closed {
+            ContactStatus::Open
+        } else if vt.norm() <= RIGID_STICK_SPEED {
+            let t = self.reactions[k].touch;
+            self.stick_at(k, &t, Vector3::zeros())
+        } else {
+            ContactStatus::Slip { direction: vt.normalize() }
+        };
+    }
+
+    /// Refreshes the kinematics of the contacts at `(q, v)` (for
+    /// [`Self::settle`] and the status queries after a constraint solve).
+    pub(crate) fn refresh(&mut self, model: &Model, q: &[f64], v: &[f64]) {
+        self.kinematics(model, q, v);
     }
 
     /// Handles the root of event `index` (of [`Self::events`]) at
@@ -407,7 +574,9 @@ impl Contacts {
         let to = self.transition(k, index % EVENTS_PER_CONTACT);
         self.status[k] = to;
         let mut changes = if to != from { vec![StatusChange { contact: k, from, to }] } else { vec![] };
-        changes.extend(self.settle());
+        if !self.has_constraints() {
+            changes.extend(self.settle(false));
+        }
         changes
     }
 
@@ -438,8 +607,7 @@ impl Contacts {
         let mut e = 0.0;
         for k in 0..self.env.contacts.len() {
             let c = &self.env.contacts[k];
-            if self.status[k].is_closed() {
-                let l = &c.law;
+            if let (true, Some(l)) = (self.status[k].is_closed(), c.law.compliant()) {
                 let s = &self.env.surfaces[c.surface];
                 let (xc, xs) = self.poses(k);
                 e += l.elastic_energy(touch(&c.shape, &xc, &s.shape, &xs).depth);

@@ -16,6 +16,7 @@
 //! ```
 
 mod actuation;
+mod constrained;
 mod forces;
 mod recorder;
 mod reduced;
@@ -26,5 +27,6 @@ pub use forces::{ForceEvent, JointForces};
 pub use recorder::Recording;
 pub use reduced::ReducedSystem;
 pub use run::{
-    ContactEvent, Formulation, Handled, IntegratorKind, Outcome, Progress, Settings, SimError, Simulated, simulate,
+    ContactEvent, Formulation, Handled, Impact, ImpulseAt, IntegratorKind, Outcome, Progress, Settings, SimError,
+    Simulated, simulate,
 };

@@ -1,13 +1,28 @@
 //! Paper 000's reduced formulation as a mechanical system: the joint
 //! coordinates `q` (nq) and velocities `v` (nv), `q̇` from each joint's
-//! configuration rate, `v̇ = ABA(q, v, τ)` with `τ` the joint forces;
-//! quaternions are renormalised after every step.
+//! configuration rate, `v̇ = ABA(q, v, τ)` with `τ` the joint forces, or
+//! the constrained dynamics of [`super::constrained`] while chains are
+//! closed by rigid contacts or handholds; quaternions are renormalised
+//! and the closed chains' constraints restored after every step; a rigid
+//! contact's touchdown is an impact ([`crate::contact::impact`]).
 
+use super::constrained::Constrained;
 use super::forces::JointForces;
+use super::run::{Handled, Impact, ImpulseAt};
 use crate::Data;
 use crate::algorithms::aba;
+use crate::contact::constraint::{RowKind, RowSet};
+use crate::contact::impact::{self, Block};
+use crate::contact::{ContactStatus, StatusChange};
 use crate::integrate::{MechanicalSystem, SystemError};
 use crate::model::Model;
+
+/// Gauss–Newton iterations of the position projection, at most.
+const PROJECTION_ITERATIONS: usize = 4;
+
+/// Position residual below which the constraints count as satisfied, m
+/// or rad.
+const PROJECTION_TOLERANCE: f64 = 1e-12;
 
 /// The reduced-coordinate equations of motion of a model under joint forces.
 #[derive(Debug)]
@@ -21,6 +36,12 @@ pub struct ReducedSystem<'m> {
     q_origin: Vec<f64>,
     /// Position offsets in `q` of the free joints hanging from the world.
     free_roots: Vec<usize>,
+    /// The constrained solver, when the environment has constraints.
+    constrained: Option<Constrained>,
+    /// Work space (nv, nq, constraint rows).
+    a_work: Vec<f64>,
+    q_work: Vec<f64>,
+    u_work: Vec<f64>,
 }
 
 impl<'m> ReducedSystem<'m> {
@@ -30,6 +51,11 @@ impl<'m> ReducedSystem<'m> {
             .filter(|&i| model.parents()[i] == 0 && matches!(model.joint(i).kind(), crate::model::JointType::Free))
             .map(|i| model.idx_q(i))
             .collect();
+        let rows = forces.contacts.as_ref().map_or(0, |c| {
+            let env = c.environment();
+            3 * env.contacts.iter().filter(|c| c.law.rigid().is_some()).count() + 5 * env.handholds.len()
+        });
+        let constrained = (rows > 0).then(|| Constrained::new(model, rows));
         ReducedSystem {
             model,
             data: model.data(),
@@ -37,12 +63,235 @@ impl<'m> ReducedSystem<'m> {
             tau: vec![0.0; model.nv()],
             q_origin: vec![0.0; model.nq()],
             free_roots,
+            constrained,
+            a_work: vec![0.0; model.nv()],
+            q_work: vec![0.0; model.nq()],
+            u_work: vec![0.0; rows],
         }
     }
 
     /// The model.
     pub fn model(&self) -> &'m Model {
         self.model
+    }
+
+    /// `q` with the free roots at the origin into `q_origin`.
+    fn shift(&mut self, q: &[f64]) {
+        self.q_origin.copy_from_slice(q);
+        for &iq in &self.free_roots {
+            self.q_origin[iq..iq + 3].fill(0.0);
+        }
+    }
+
+    /// Solves the dynamics at `(t, q, v)` for the constraint reactions
+    /// alone (the contacts' and handholds' reactions are then current).
+    pub(crate) fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) -> Result<(), SystemError> {
+        let mut a = std::mem::take(&mut self.a_work);
+        let r = self.acceleration(t, q, v, &mut a);
+        self.a_work = a;
+        r
+    }
+
+    /// Settles the contacts' statuses at `(t, q, v)`: applies every
+    /// transition whose event function is not positive, solving the
+    /// constraints again after each rigid one. Returns the changes.
+    fn settle(&mut self, t: f64, q: &[f64], v: &[f64]) -> Result<Vec<StatusChange>, SystemError> {
+        let mut changes = vec![];
+        let n = self.forces.contacts.as_ref().map_or(0, |c| c.status().len());
+        for _ in 0..4 * n + 4 {
+            self.solve_reactions(t, q, v)?;
+            let Some(c) = self.forces.contacts.as_mut() else { return Ok(changes) };
+            c.refresh(self.model, q, v);
+            let step = c.settle(true);
+            if step.is_empty() {
+                return Ok(changes);
+            }
+            changes.extend(step);
+        }
+        let names: Vec<String> = changes
+            .iter()
+            .rev()
+            .take(4)
+            .filter_map(|ch| self.forces.contacts.as_ref().map(|c| c.environment().contacts[ch.contact].name.clone()))
+            .collect();
+        Err(SystemError::Stop(format!(
+            "the contact set cannot be resolved at t = {t} s: contacts {} keep changing status",
+            names.join(", ")
+        )))
+    }
+
+    /// Projects `(q, v)` onto the closed chains' constraints; returns
+    /// whether they changed.
+    fn project_constraints(&mut self, q: &mut [f64], v: &mut [f64]) -> Result<bool, SystemError> {
+        let model = self.model;
+        self.shift(q);
+        let (Some(cs), Some(contacts)) = (self.constrained.as_mut(), self.forces.contacts.as_mut()) else {
+            return Ok(false);
+        };
+        let mut changed = false;
+        cs.factor_mass(model, &self.q_origin)?;
+        for _ in 0..PROJECTION_ITERATIONS {
+            contacts.build_rows(model, q, v, RowSet::Projection);
+            let rows = contacts.rows();
+            let worst = rows.residual[..rows.m].iter().fold(0.0f64, |w, r| w.max(r.abs()));
+            if rows.m == 0 || worst <= PROJECTION_TOLERANCE {
+                break;
+            }
+            cs.delassus(rows)?;
+            let dq = &mut self.a_work;
+            dq.fill(0.0);
+            cs.correct(rows.m, |i| rows.residual[i], dq);
+            self.q_work.copy_from_slice(q);
+            let _ = model.integrate_into(&self.q_work, dq, 1.0, q);
+            changed = true;
+        }
+        contacts.build_rows(model, q, v, RowSet::Projection);
+        let rows = contacts.rows();
+        let rate = |i: usize| (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum::<f64>();
+        let scale = v.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        let m = rows.m;
+        for i in 0..m {
+            self.u_work[i] = rate(i);
+        }
+        if self.u_work[..m].iter().any(|u| u.abs() > PROJECTION_TOLERANCE * scale) {
+            cs.delassus(rows)?;
+            let u = &self.u_work;
+            cs.correct(m, |i| u[i], v);
+            changed = true;
+        }
+        Ok(changed)
+    }
+
+    /// The impact when rigid contacts close at `(t, q, v)`: the closed
+    /// rigid contacts and the handholds take the impulse that makes their
+    /// velocities admissible; `v` jumps; each contact is left closed
+    /// (captured or plastic) or open (rebounding).
+    fn impact(&mut self, t: f64, q: &[f64], v: &mut [f64]) -> Result<Option<Impact>, SystemError> {
+        let model = self.model;
+        self.shift(q);
+        let (Some(cs), Some(contacts)) = (self.constrained.as_mut(), self.forces.contacts.as_mut()) else {
+            return Ok(None);
+        };
+        let marked: Vec<bool> = contacts
+            .environment()
+            .contacts
+            .iter()
+            .zip(contacts.status())
+            .map(|(c, s)| c.law.rigid().is_some() && s.is_closed())
+            .collect();
+        cs.factor_mass(model, &self.q_origin)?;
+        contacts.build_rows(model, q, v, RowSet::Impact(&marked));
+        let rows = contacts.rows();
+        let m = rows.m;
+        if m == 0 {
+            return Ok(None);
+        }
+        cs.delassus(rows)?;
+        let u_minus: Vec<f64> = (0..m).map(|i| (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum()).collect();
+        let env = contacts.environment();
+        let blocks: Vec<Block> = (0..m)
+            .filter_map(|r| match rows.kind[r] {
+                RowKind::Normal(k) => env.contacts[k].law.rigid().map(|l| Block::Contact {
+                    normal: r,
+                    restitution: l.restitution,
+                    friction: l.friction,
+                    capture: l.capture_velocity,
+                }),
+                RowKind::Hold(..) => Some(Block::Bilateral { row: r }),
+                RowKind::Tangent(..) => None,
+            })
+            .collect();
+        let sol = impact::solve(cs.w(), m, &u_minus, &blocks);
+        let mut parts: Vec<ImpulseAt> = vec![];
+        let mut after: Vec<(usize, bool, nalgebra::Vector3<f64>)> = vec![];
+        for (b, closed) in blocks.iter().zip(&sol.closed) {
+            match *b {
+                Block::Contact { normal: r, .. } => {
+                    let RowKind::Normal(k) = rows.kind[r] else { continue };
+                    let impulse = (r..r + 3).map(|i| rows.force[i] * sol.lambda[i]).sum();
+                    let vt = rows.dir[r + 1] * sol.u_plus[r + 1] + rows.dir[r + 2] * sol.u_plus[r + 2];
+                    parts.push(ImpulseAt {
+                        name: env.contacts[k].name.clone(),
+                        point: contacts.reactions()[k].touch.point,
+                        impulse,
+                    });
+                    after.push((k, *closed, vt));
+                }
+                Block::Bilateral { row } => {
+                    let RowKind::Hold(h, j) = rows.kind[row] else { continue };
+                    if j < 3 {
+                        let hold = &env.handholds[h];
+                        if j == 0 {
+                            parts.push(ImpulseAt {
+                                name: hold.name.clone(),
+                                point: hold.anchor,
+                                impulse: nalgebra::Vector3::zeros(),
+                            });
+                        }
+                        if let Some(p) = parts.iter_mut().rev().find(|p| p.name == hold.name) {
+                            p.impulse += rows.force[row] * sol.lambda[row];
+                        }
+                    }
+                }
+            }
+        }
+        cs.add_impulse(m, &sol.lambda, v);
+        for (k, closed, vt) in after {
+            contacts.close_after_impact(k, closed, vt);
+        }
+        let impulse = parts.iter().map(|p| p.impulse).sum();
+        Ok(Some(Impact { t, contacts: parts, impulse, energy_lost: -sol.energy_change, blended: sol.blended }))
+    }
+
+    /// Handles event `index` crossed in `direction` at `t` with state
+    /// `(q, v)` (`v` may jump): see [`JointForces::event`]; with
+    /// constraints, the reactions are solved first, a rigid touchdown is
+    /// an impact, and the statuses are settled after.
+    pub(crate) fn handle_event(
+        &mut self,
+        t: f64,
+        index: usize,
+        direction: i8,
+        q: &[f64],
+        v: &mut [f64],
+    ) -> Result<Handled, SystemError> {
+        if self.constrained.is_none() {
+            let e = self.forces.event(self.model, index, direction, q, v);
+            return Ok(Handled { limit: e.limit, reparameterizations: 0, contacts: e.contacts, impact: None });
+        }
+        self.solve_reactions(t, q, v)?;
+        let before: Vec<ContactStatus> = self.forces.contacts.as_ref().map_or(vec![], |c| c.status().to_vec());
+        let e = self.forces.event(self.model, index, direction, q, v);
+        let touchdown = e.contacts.iter().any(|ch| {
+            !ch.from.is_closed()
+                && ch.to.is_closed()
+                && self
+                    .forces
+                    .contacts
+                    .as_ref()
+                    .is_some_and(|c| c.environment().contacts[ch.contact].law.rigid().is_some())
+        });
+        let impact = if touchdown { self.impact(t, q, v)? } else { None };
+        self.settle(t, q, v)?;
+        let after = self.forces.contacts.as_ref().map_or(vec![], |c| c.status().to_vec());
+        let contacts = before
+            .iter()
+            .zip(&after)
+            .enumerate()
+            .filter(|(_, (a, b))| a != b)
+            .map(|(contact, (&from, &to))| StatusChange { contact, from, to })
+            .collect();
+        Ok(Handled { limit: e.limit, reparameterizations: 0, contacts, impact })
+    }
+
+    /// Brings a start state onto the closed chains' constraints and
+    /// settles the contacts (after the forces engaged them).
+    pub(crate) fn start(&mut self, q: &mut [f64], v: &mut [f64]) -> Result<(), SystemError> {
+        if self.constrained.is_some() {
+            self.project_constraints(q, v)?;
+            self.settle(0.0, q, v)?;
+        }
+        Ok(())
     }
 }
 
@@ -69,17 +318,28 @@ impl MechanicalSystem for ReducedSystem<'_> {
             return Err(SystemError::Illegal(format!("state entry {k} is not finite at t = {t} s")));
         }
         self.forces.evaluate(self.model, t, q, v, &mut self.tau)?;
-        self.q_origin.copy_from_slice(q);
-        for &iq in &self.free_roots {
-            self.q_origin[iq..iq + 3].fill(0.0);
-        }
+        self.shift(q);
         let acc = aba(self.model, &mut self.data, &self.q_origin, v, &self.tau)
             .map_err(|e| SystemError::Stop(e.to_string()))?;
         a.copy_from_slice(acc.as_slice());
+        if let (Some(cs), Some(contacts)) = (self.constrained.as_mut(), self.forces.contacts.as_mut()) {
+            contacts.build_rows(self.model, q, v, RowSet::Dynamics);
+            let rows = contacts.rows();
+            let m = rows.m;
+            if m > 0 {
+                cs.factor_mass(self.model, &self.q_origin)?;
+                cs.delassus(rows)?;
+                cs.accelerate(rows, a);
+            }
+            contacts.set_multipliers(&cs.lambda[..m]);
+            if let Some(k) = a.iter().position(|x| !x.is_finite()) {
+                return Err(SystemError::Illegal(format!("constrained acceleration {k} is not finite at t = {t} s")));
+            }
+        }
         Ok(())
     }
 
-    fn project(&mut self, _t: f64, q: &mut [f64], _v: &mut [f64]) -> Result<bool, SystemError> {
+    fn project(&mut self, _t: f64, q: &mut [f64], v: &mut [f64]) -> Result<bool, SystemError> {
         let mut changed = false;
         for i in 1..self.model.nbodies() {
             if let Some(o) = self.model.joint(i).kind().quaternion_offset() {
@@ -91,14 +351,19 @@ impl MechanicalSystem for ReducedSystem<'_> {
                 }
             }
         }
-        Ok(changed)
+        Ok(self.project_constraints(q, v)? || changed)
     }
 
     fn event_count(&self) -> usize {
         self.forces.event_count(self.model)
     }
 
-    fn events(&mut self, _t: f64, q: &[f64], v: &[f64], g: &mut [f64]) {
+    fn events(&mut self, t: f64, q: &[f64], v: &[f64], g: &mut [f64]) {
+        // the rigid contacts' functions read the constraint reactions at
+        // (t, q, v); a state where they cannot be solved keeps the last
+        if self.constrained.is_some() {
+            let _ = self.solve_reactions(t, q, v);
+        }
         self.forces.events(self.model, q, v, g)
     }
 }

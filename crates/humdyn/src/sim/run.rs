@@ -14,6 +14,7 @@ use crate::integrate::{
 };
 use crate::maximal::{BodyCoordinates, BodyDae, BodyOde};
 use crate::model::Model;
+use nalgebra::Vector3;
 
 /// The equations of motion simulated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -207,6 +208,36 @@ pub struct Outcome {
     pub reparameterizations: u64,
     /// Every contact status change, in time order.
     pub contact_events: Vec<ContactEvent>,
+    /// Every impact of rigid contacts, in time order.
+    pub impacts: Vec<Impact>,
+}
+
+/// An impact: rigid contacts closing, the velocities jumping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Impact {
+    /// Time, s.
+    pub t: f64,
+    /// The impulse each closed rigid contact and each handhold took.
+    pub contacts: Vec<ImpulseAt>,
+    /// Their sum, world, N·s.
+    pub impulse: Vector3<f64>,
+    /// Kinetic energy lost, J (≥ 0).
+    pub energy_lost: f64,
+    /// Whether Newton's restitution would have created energy, and the
+    /// impulse was blended towards the plastic one (see
+    /// [`crate::contact::impact`]).
+    pub blended: bool,
+}
+
+/// The impulse on a body at one contact or handhold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImpulseAt {
+    /// The contact's or handhold's name.
+    pub name: String,
+    /// Where it acts, world, m.
+    pub point: Vector3<f64>,
+    /// The impulse on the body, world, N·s.
+    pub impulse: Vector3<f64>,
 }
 
 /// A contact status change over a run (the chains' opening and closing).
@@ -231,6 +262,8 @@ pub struct Handled {
     pub reparameterizations: usize,
     /// The contacts that changed status.
     pub contacts: Vec<StatusChange>,
+    /// The impact, if rigid contacts closed.
+    pub impact: Option<Impact>,
 }
 
 /// A system the driver can simulate: it turns its state vector into the
@@ -250,8 +283,11 @@ pub trait Simulated {
     fn reduced(&mut self, y: &[f64], q: &mut [f64], v: &mut [f64]) -> f64;
     /// Handles an event at `hit.t` with state `y` (which it may change):
     /// re-parameterisations, a joint bound engaged or released, a contact
-    /// changing status (see [`JointForces::event`]).
+    /// changing status (see [`JointForces::event`]), an impact.
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError>;
+    /// Makes the contacts' and handholds' reactions current at
+    /// `(t, q, v)` (reduced state) when they come from constraints.
+    fn solve_reactions(&mut self, _t: f64, _q: &[f64], _v: &[f64]) {}
 }
 
 impl<M: Simulated> Simulated for Mechanical<M> {
@@ -272,6 +308,9 @@ impl<M: Simulated> Simulated for Mechanical<M> {
     }
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
         self.0.event(hit, y)
+    }
+    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        self.0.solve_reactions(t, q, v)
     }
 }
 
@@ -294,6 +333,9 @@ impl<O: Simulated> Simulated for Explicit<O> {
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
         self.ode.event(hit, y)
     }
+    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        self.ode.solve_reactions(t, q, v)
+    }
 }
 
 impl Simulated for ReducedSystem<'_> {
@@ -307,7 +349,10 @@ impl Simulated for ReducedSystem<'_> {
         &mut self.forces
     }
     fn initial(&mut self, q: &[f64], v: &[f64]) -> Result<Vec<f64>, SimError> {
-        Ok(q.iter().chain(v).copied().collect())
+        let mut y: Vec<f64> = q.iter().chain(v).copied().collect();
+        let (q, v) = y.split_at_mut(q.len());
+        self.start(q, v).map_err(|e| SimError::Environment(format!("the start state: {}", e.message())))?;
+        Ok(y)
     }
     fn reduced(&mut self, y: &[f64], q: &mut [f64], v: &mut [f64]) -> f64 {
         let nq = q.len();
@@ -318,9 +363,14 @@ impl Simulated for ReducedSystem<'_> {
     }
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
         let nq = self.model().nq();
-        let (q, v) = y.split_at(nq);
-        let e = self.forces.event(self.model(), hit.index, hit.direction, q, v);
-        Ok(Handled { limit: e.limit, reparameterizations: 0, contacts: e.contacts })
+        let (q, v) = y.split_at_mut(nq);
+        self.handle_event(hit.t, hit.index, hit.direction, q, v).map_err(|e| SimError::Integration {
+            t: hit.t,
+            error: IntegrateError::System { t: hit.t, message: e.message().to_string() },
+        })
+    }
+    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        let _ = ReducedSystem::solve_reactions(self, t, q, v);
     }
 }
 
@@ -374,6 +424,11 @@ pub fn simulate(
             let mut int = SemiImplicitEuler::new(settings.step);
             drive(&mut sys, &mut int, settings, &q, v0, progress)
         }
+        (Formulation::Body, _) if forces.contacts.as_ref().is_some_and(|c| c.has_constraints()) => {
+            Err(SimError::Environment(
+                "rigid contacts and handholds are simulated in reduced coordinates: set formulation = \"reduced\" (or give the contacts the compliant law)".into(),
+            ))
+        }
         (Formulation::Body, kind) => {
             let body = BodyCoordinates::new(model, forces)?;
             match kind {
@@ -421,6 +476,7 @@ impl Sampler {
     fn record<S: Simulated>(&mut self, sys: &mut S, model: &Model, t: f64) {
         let drift = sys.reduced(&self.y, &mut self.q, &mut self.v);
         self.max_drift = self.max_drift.max(drift);
+        sys.solve_reactions(t, &self.q, &self.v);
         self.recorder.record(model, sys.forces_mut(), t, &self.q, &self.v, drift);
     }
 
@@ -461,8 +517,8 @@ fn drive<S: Simulated, I: Integrator<S>>(
     let model = sys.model().clone();
     let (t0, t_end) = (0.0, settings.duration);
     let fail = |t: f64| move |error: IntegrateError| SimError::Integration { t, error };
-    let y0 = sys.initial(q0, v0)?;
     sys.forces_mut().engage(&model, q0, v0);
+    let y0 = sys.initial(q0, v0)?;
     int.init(sys, t0, &y0).map_err(fail(t0))?;
     let mut out = Sampler {
         recorder: Recorder::new(&model, sys.forces()),
@@ -478,6 +534,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
     out.record(sys, &model, t0);
     let (mut limit_events, mut reparameterizations) = (0u64, 0u64);
     let mut contact_events = vec![];
+    let mut impacts = vec![];
     // breakpoints strictly inside the run, in order
     let mut breaks: Vec<f64> =
         sys.forces().actuation.breakpoints().iter().copied().filter(|&b| b > t0 && b < t_end).collect();
@@ -503,6 +560,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
             if let Some(hit) = event {
                 let handled = sys.event(&hit, &mut y)?;
                 limit_events += handled.limit as u64;
+                impacts.extend(handled.impact);
                 reparameterizations += handled.reparameterizations as u64;
                 for c in handled.contacts {
                     contact_events.push(ContactEvent {
@@ -540,6 +598,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
         limit_events,
         reparameterizations,
         contact_events,
+        impacts,
     })
 }
 

@@ -2,6 +2,8 @@
 //! states.
 #![allow(dead_code)]
 
+pub mod bodies;
+
 use humdyn::Model;
 use humdyn::human::{HumanOptions, InertiaModel, Sex, ThreeDof, human};
 use humdyn::io::urdf::{UrdfOptions, parse_file};

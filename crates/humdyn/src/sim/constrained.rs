@@ -1,0 +1,156 @@
+//! The constrained dynamics of the reduced coordinates when chains are
+//! closed by rigid contacts or handholds: paper 000 eq 12 with the closed
+//! chains' reactions as multipliers,
+//!
+//! `H a = τ − h + Bᵀ λ`, `J a + J̇ v = 0`,
+//!
+//! solved as `a = a₀ + H⁻¹ Bᵀ λ` from the unconstrained `a₀ = ABA(q, v, τ)`
+//! and the multipliers of `(J H⁻¹ Bᵀ) λ = −(J a₀ + J̇ v)` (`H` from CRBA,
+//! factored once per evaluation). With redundant rows (a foot's four
+//! contact points all sticking) `J H⁻¹ Bᵀ` is singular: a relative
+//! regularisation [`REGULARISATION`] of its diagonal picks one of the
+//! equivalent force distributions. The same factors serve the projection
+//! onto the constraints after every step — positions by Gauss–Newton
+//! `Δq = −H⁻¹ Jᵀ (J H⁻¹ Jᵀ)⁻¹ g`, velocities by the mass-weighted
+//! `v ← v − H⁻¹ Jᵀ (J H⁻¹ Jᵀ)⁻¹ J v`, which removes kinetic energy only
+//! — and the impact map.
+
+use crate::Data;
+use crate::algorithms::crba;
+use crate::contact::constraint::Rows;
+use crate::integrate::SystemError;
+use crate::integrate::lu::DenseLu;
+use crate::model::Model;
+use nalgebra::DMatrix;
+
+/// Relative regularisation of the diagonal of `J H⁻¹ Bᵀ`.
+pub(crate) const REGULARISATION: f64 = 1e-12;
+
+/// Work space of the constrained solves (allocated once; one LU per row
+/// count met).
+#[derive(Debug)]
+pub(crate) struct Constrained {
+    data: Data,
+    h: DenseLu,
+    /// `H⁻¹ Bᵀ`, nv × max rows.
+    y: DMatrix<f64>,
+    /// `W = J H⁻¹ Bᵀ`, max rows × max rows.
+    w: DMatrix<f64>,
+    /// `W`'s regularised factors, by row count.
+    lus: Vec<Option<DenseLu>>,
+    /// The multipliers (max rows).
+    pub(crate) lambda: Vec<f64>,
+    col: Vec<f64>,
+}
+
+impl Constrained {
+    /// Work space for `model` and up to `max_rows` rows.
+    pub(crate) fn new(model: &Model, max_rows: usize) -> Self {
+        let nv = model.nv();
+        Constrained {
+            data: model.data(),
+            h: DenseLu::new(nv),
+            y: DMatrix::zeros(nv, max_rows),
+            w: DMatrix::zeros(max_rows, max_rows),
+            lus: (0..=max_rows).map(|_| None).collect(),
+            lambda: vec![0.0; max_rows],
+            col: vec![0.0; nv],
+        }
+    }
+
+    /// Factors `H(q)` (`q` with the free roots anywhere: `H` does not
+    /// depend on where they are).
+    pub(crate) fn factor_mass(&mut self, model: &Model, q: &[f64]) -> Result<(), SystemError> {
+        let h = crba(model, &mut self.data, q).map_err(|e| SystemError::Stop(e.to_string()))?;
+        self.h.a.copy_from(h);
+        if self.h.factor() {
+            Ok(())
+        } else {
+            Err(SystemError::Illegal("the joint-space inertia matrix is singular".into()))
+        }
+    }
+
+    /// `Y = H⁻¹ Bᵀ`, `W = J Y` and the factors of `W` (regularised) for
+    /// the rows (after [`Self::factor_mass`]).
+    pub(crate) fn delassus(&mut self, rows: &Rows) -> Result<(), SystemError> {
+        let m = rows.m;
+        let nv = self.col.len();
+        for r in 0..m {
+            for k in 0..nv {
+                self.col[k] = rows.b[(r, k)];
+            }
+            self.h.solve(&mut self.col);
+            self.y.column_mut(r).copy_from_slice(&self.col);
+        }
+        let lu = self.lus[m].get_or_insert_with(|| DenseLu::new(m));
+        let mut diag: f64 = 0.0;
+        for i in 0..m {
+            for r in 0..m {
+                let mut s = 0.0;
+                for k in 0..nv {
+                    s += rows.j[(i, k)] * self.y[(k, r)];
+                }
+                self.w[(i, r)] = s;
+                lu.a[(i, r)] = s;
+            }
+            diag = diag.max(self.w[(i, i)].abs());
+        }
+        for i in 0..m {
+            lu.a[(i, i)] += REGULARISATION * diag;
+        }
+        if lu.factor() {
+            Ok(())
+        } else {
+            Err(SystemError::Illegal("the closed chains' constraints are inconsistent (J H⁻¹ Bᵀ is singular)".into()))
+        }
+    }
+
+    /// `W = J H⁻¹ Bᵀ` of the last [`Self::delassus`] (its first `m` rows
+    /// and columns).
+    pub(crate) fn w(&self) -> &DMatrix<f64> {
+        &self.w
+    }
+
+    /// The multipliers `λ = W⁻¹ rhs` (rhs: one value per row, in
+    /// [`Self::lambda`]), then `out += sign · H⁻¹ Bᵀ λ` (nv).
+    pub(crate) fn apply(&mut self, m: usize, sign: f64, out: &mut [f64]) {
+        if let Some(lu) = &self.lus[m] {
+            lu.solve(&mut self.lambda[..m]);
+        }
+        for (k, o) in out.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for r in 0..m {
+                s += self.y[(k, r)] * self.lambda[r];
+            }
+            *o += sign * s;
+        }
+    }
+
+    /// The constrained accelerations: `a` holds `a₀` on entry and
+    /// `a₀ + H⁻¹ Bᵀ λ` on return, `λ` in [`Self::lambda`].
+    pub(crate) fn accelerate(&mut self, rows: &Rows, a: &mut [f64]) {
+        let m = rows.m;
+        for i in 0..m {
+            let ja: f64 = (0..a.len()).map(|k| rows.j[(i, k)] * a[k]).sum();
+            self.lambda[i] = -(rows.bias[i] + ja);
+        }
+        self.apply(m, 1.0, a);
+    }
+
+    /// The mass-weighted correction that zeroes the rows' values `rhs`
+    /// (`J x`, or the position residuals): `out -= H⁻¹ Jᵀ W⁻¹ rhs`
+    /// (rows built with `B = J`).
+    pub(crate) fn correct(&mut self, m: usize, rhs: impl Fn(usize) -> f64, out: &mut [f64]) {
+        for i in 0..m {
+            self.lambda[i] = rhs(i);
+        }
+        self.apply(m, -1.0, out);
+    }
+
+    /// `H⁻¹ Bᵀ Λ` of an impulse `Λ` (one per row) added to `v`.
+    pub(crate) fn add_impulse(&mut self, m: usize, impulse: &[f64], v: &mut [f64]) {
+        for (k, o) in v.iter_mut().enumerate() {
+            *o += (0..m).map(|r| self.y[(k, r)] * impulse[r]).sum::<f64>();
+        }
+    }
+}

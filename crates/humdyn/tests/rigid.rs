@@ -1,0 +1,258 @@
+//! Rigid contacts, impacts and handholds against their analytic answers:
+//! a ball's rebound heights for each restitution, impulses equal to the
+//! momentum they change, Coulomb sliding under a unilateral constraint,
+//! and a body hanging from a bar as a physical pendulum.
+
+mod common;
+
+use common::bodies::{ball_model, block_on_ground};
+use humdyn::Model;
+use humdyn::algorithms::{center_of_mass, centroidal_momentum, kinetic_energy};
+use humdyn::contact::{Contact, ContactShape, Contacts, Environment, RigidLaw};
+use humdyn::sim::{Formulation, Impact, IntegratorKind, JointForces, Outcome, Settings, SimError, simulate};
+use humdyn::spatial::Transform;
+use nalgebra::Vector3;
+
+const G: f64 = 9.81;
+
+/// The ball's sphere against the ground plane z = 0 under `law`.
+fn on_ground(model: &Model, r: f64, law: RigidLaw) -> JointForces {
+    let mut env = Environment::new();
+    let ground = env.add_ground(0.0, Vector3::z());
+    env.add_contact(Contact {
+        name: "ball".into(),
+        body: 1,
+        placement: Transform::identity(),
+        shape: ContactShape::Sphere { radius: r },
+        surface: ground,
+        law: law.into(),
+        group: Some("ball".into()),
+    });
+    let mut forces = JointForces::new(model);
+    forces.damping = false;
+    forces.contacts = Some(Contacts::new(model, env).expect("environment"));
+    forces
+}
+
+fn rk45(duration: f64, tol: f64, rate: f64) -> Settings {
+    Settings {
+        duration,
+        rate,
+        formulation: Formulation::Reduced,
+        integrator: IntegratorKind::Rk45,
+        rtol: tol,
+        atol: tol,
+        step: 1e-5,
+    }
+}
+
+fn column(out: &Outcome, name: &str) -> Vec<f64> {
+    out.recording.column(name).unwrap_or_else(|| panic!("column {name}"))
+}
+
+/// The linear momentum and the angular momentum about the mass centre at
+/// `(q, v)`, world, and the mass centre.
+fn momentum(model: &Model, q: &[f64], v: &[f64]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let mut d = model.data();
+    let h = centroidal_momentum(model, &mut d, q, v).unwrap();
+    let c = center_of_mass(model, &mut d, q).unwrap();
+    (h.lin, h.ang, c)
+}
+
+/// Checks an impact between two states of a body in free flight without
+/// gravity (its momenta then change at the impact only): impulse = change
+/// of linear momentum, moment of the impulses about the mass centre (at
+/// `c`, where it is at the impact) = change of angular momentum, energy
+/// lost = the kinetic energy's drop ≥ 0. Returns the largest relative
+/// error.
+fn check_impact(
+    model: &Model,
+    imp: &Impact,
+    before: (&[f64], &[f64]),
+    after: (&[f64], &[f64]),
+    c: Vector3<f64>,
+) -> f64 {
+    let (p0, l0, _) = momentum(model, before.0, before.1);
+    let (p1, l1, _) = momentum(model, after.0, after.1);
+    let moment: Vector3<f64> = imp.contacts.iter().map(|p| (p.point - c).cross(&p.impulse)).sum();
+    let scale = p0.norm().max(p1.norm()).max(1e-300);
+    let e_lin = (p1 - p0 - imp.impulse).norm() / scale;
+    let e_ang = (l1 - l0 - moment).norm() / (scale * 0.1).max(l0.norm());
+    let mut d = model.data();
+    let t0 = kinetic_energy(model, &mut d, before.0, before.1).unwrap();
+    let t1 = kinetic_energy(model, &mut d, after.0, after.1).unwrap();
+    assert!(imp.energy_lost >= 0.0, "energy gained: {}", imp.energy_lost);
+    assert!(t1 <= t0 * (1.0 + 1e-12), "kinetic energy {t0} -> {t1}");
+    let e_energy = ((t0 - t1) - imp.energy_lost).abs() / t0.max(1e-300);
+    e_lin.max(e_ang).max(e_energy)
+}
+
+/// The reduced state of recorded row `i`.
+fn state(model: &Model, out: &Outcome, i: usize) -> (Vec<f64>, Vec<f64>) {
+    let cols = out.recording.columns();
+    let row = out.recording.row(i);
+    let at = |n: &str| row[cols.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"))];
+    (
+        model.q_names().iter().map(|n| at(n)).collect(),
+        model.v_names().iter().map(|n| at(&format!("{n}_speed"))).collect(),
+    )
+}
+
+#[test]
+fn a_rigid_ball_rebounds_to_e_squared_of_its_height() {
+    let (m, r, h) = (0.45, 0.11, 1.0);
+    for e in [0.0, 0.5, 0.9, 1.0] {
+        let model = ball_model(m, r, r + h, G);
+        let law = RigidLaw { restitution: e, friction: 0.5, capture_velocity: 0.01 };
+        let forces = on_ground(&model, r, law);
+        let q0 = [0.0, 0.0, r + h, 1.0, 0.0, 0.0, 0.0];
+        let v0 = [0.0; 6];
+        let t_fall = (2.0 * h / G).sqrt();
+        // up to just before the second impact (or 0.3 s after the first)
+        let t_second = t_fall + 2.0 * e * (2.0 * G * h).sqrt() / G;
+        let duration = if e > 0.0 { t_fall + 0.9 * (t_second - t_fall) } else { t_fall + 0.3 };
+        let out = simulate(&model, forces, &rk45(duration, 1e-11, 200.0), &q0, &v0, &mut |_| {}).unwrap();
+        assert_eq!(out.impacts.len(), 1, "e = {e}: {:?}", out.impacts);
+        let imp = &out.impacts[0];
+        assert!((imp.t - t_fall).abs() < 1e-9, "e = {e}: impact at {} vs {t_fall}", imp.t);
+        // every sample after the impact: bottom height + v²/2g = e² h
+        let (z, vz) = (column(&out, "ball_com_z"), column(&out, &format!("{}_speed", model.v_names()[5])));
+        let t = column(&out, "time");
+        let mut worst: f64 = 0.0;
+        for i in 0..t.len() {
+            if t[i] > imp.t + 1e-6 {
+                let apex = z[i] - r + vz[i] * vz[i] / (2.0 * G);
+                worst = worst.max((apex - e * e * h).abs());
+            }
+        }
+        println!("e = {e}: impact at {:.12} s, apex error {worst:.2e} m, energy lost {:.9} J", imp.t, imp.energy_lost);
+        assert!(worst < 1e-9, "e = {e}: apex off by {worst}");
+        let expected_loss = (1.0 - e * e) * m * G * h;
+        assert!((imp.energy_lost - expected_loss).abs() < 1e-8, "e = {e}: {} vs {expected_loss}", imp.energy_lost);
+        let status = column(&out, "contact_ball");
+        assert_eq!(*status.last().unwrap(), if e == 0.0 { 1.0 } else { 0.0 }, "e = {e}");
+        if e == 0.0 {
+            // resting: the ground carries the weight, the ball stays put
+            let grf = column(&out, "grf_ball_z");
+            assert!((grf.last().unwrap() - m * G).abs() < 1e-9 * m * G, "{:?}", grf.last());
+            assert!((z.last().unwrap() - r).abs() < 1e-10, "{:?}", z.last());
+        }
+    }
+}
+
+#[test]
+fn a_bouncing_ball_is_captured_after_finitely_many_bounces() {
+    // e = 0.5 from 1 m: bounces at speeds 4.43·0.5^k; the ones below the
+    // capture velocity end the sequence (without it: infinitely many
+    // impacts before t = 3 t_fall)
+    let (m, r, h) = (0.45, 0.11, 1.0);
+    let model = ball_model(m, r, r + h, G);
+    let law = RigidLaw { restitution: 0.5, friction: 0.5, capture_velocity: 0.05 };
+    let q0 = [0.0, 0.0, r + h, 1.0, 0.0, 0.0, 0.0];
+    let out =
+        simulate(&model, on_ground(&model, r, law), &rk45(2.0, 1e-10, 100.0), &q0, &[0.0; 6], &mut |_| {}).unwrap();
+    let v1 = (2.0 * G * h).sqrt();
+    // impacts at speed v1 0.5^k while v1 0.5^k · 0.5 ≥ capture: k = 0..=5
+    let expected = (0..).take_while(|&k| v1 * 0.5f64.powi(k) * 0.5 >= 0.05).count() + 1;
+    assert_eq!(out.impacts.len(), expected, "{:?}", out.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
+    let t_rest = (2.0 * h / G).sqrt() * (1.0 + 2.0 * (1..expected).map(|k| 0.5f64.powi(k as i32)).sum::<f64>());
+    let last = out.impacts.last().unwrap().t;
+    assert!((last - t_rest).abs() < 1e-8, "captured at {last} vs {t_rest}");
+    let z = column(&out, "ball_com_z");
+    assert!((z.last().unwrap() - r).abs() < 1e-12);
+}
+
+#[test]
+fn an_impact_impulse_equals_the_momentum_it_changes() {
+    // a spinning ball thrown obliquely at the ground, no gravity: friction
+    // at the impact changes linear and angular momentum together
+    let (m, r) = (0.45, 0.11);
+    let model = ball_model(m, r, 0.3, 0.0);
+    for (mu, e) in [(0.1, 0.6), (0.8, 0.3), (0.5, 1.0), (0.3, 0.0)] {
+        let law = RigidLaw { restitution: e, friction: mu, capture_velocity: 0.01 };
+        let q0 = [0.0, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0];
+        let v0 = [3.0, -5.0, 2.0, 1.5, 0.4, -2.0];
+        let out = simulate(&model, on_ground(&model, r, law), &rk45(0.15, 1e-11, 1e3), &q0, &v0, &mut |_| {}).unwrap();
+        assert_eq!(out.impacts.len(), 1, "{:?}", out.impacts);
+        let imp = &out.impacts[0];
+        let t = column(&out, "time");
+        let i = t.iter().position(|&s| s > imp.t).unwrap();
+        let (qb, vb) = state(&model, &out, i - 1);
+        let (qa, va) = state(&model, &out, i);
+        let (p0, _, c0) = momentum(&model, &qb, &vb);
+        let c = c0 + p0 / m * (imp.t - t[i - 1]);
+        let err = check_impact(&model, imp, (&qb, &vb), (&qa, &va), c);
+        println!(
+            "μ = {mu}, e = {e}: impulse ({:.6}, {:.6}, {:.6}) N·s, energy lost {:.6} J, error {err:.2e}",
+            imp.impulse.x, imp.impulse.y, imp.impulse.z, imp.energy_lost
+        );
+        assert!(err < 1e-9, "μ = {mu}, e = {e}: {err}");
+    }
+}
+
+#[test]
+fn a_rigid_block_slides_at_mu_g_and_stops_where_the_analytic_solution_says() {
+    // four redundant corner contacts: the regularised solve shares the
+    // weight, the friction force is μ m g in total while sliding
+    let (m, mu, v0) = (10.0, 0.5, 2.0);
+    let half = Vector3::new(0.2, 0.1, 0.05);
+    let law = RigidLaw { restitution: 0.0, friction: mu, capture_velocity: 0.01 };
+    let (model, forces) = block_on_ground(m, half, Vector3::new(0.0, 0.0, -G), law);
+    let q0 = [0.0, 0.0, half.z, 1.0, 0.0, 0.0, 0.0];
+    let v0s = [0.0, 0.0, 0.0, v0, 0.0, 0.0];
+    let out = simulate(&model, forces, &rk45(1.0, 1e-10, 1000.0), &q0, &v0s, &mut |_| {}).unwrap();
+    let (t_stop, d_stop) = (v0 / (mu * G), v0 * v0 / (2.0 * mu * G));
+    let t = column(&out, "time");
+    let x = column(&out, "block_com_x");
+    let z = column(&out, "block_com_z");
+    let vx = column(&out, &format!("{}_speed", model.v_names()[3]));
+    // deceleration while sliding, from samples well before the stop
+    for i in 1..t.len() {
+        if t[i] < t_stop - 0.01 {
+            let expected = v0 * t[i] - 0.5 * mu * G * t[i] * t[i];
+            assert!((x[i] - expected).abs() < 1e-8, "t = {}: x = {} vs {expected}", t[i], x[i]);
+        }
+    }
+    let stops: Vec<f64> = out.contact_events.iter().filter(|e| e.to.name() == "stick").map(|e| e.t).collect();
+    println!(
+        "stick events at {stops:?} (analytic stop {t_stop:.9} s); rest at x = {:.9} (analytic {d_stop:.9})",
+        x.last().unwrap()
+    );
+    assert!(stops.iter().any(|s| (s - t_stop).abs() < 1e-6), "{stops:?}");
+    assert!((x.last().unwrap() - d_stop).abs() < 1e-7, "{} vs {d_stop}", x.last().unwrap());
+    assert!(vx.last().unwrap().abs() < 1e-9);
+    assert!(z.iter().all(|z| (z - half.z).abs() < 1e-9), "the block leaves the ground");
+    let grf = column(&out, "grf_block_z");
+    assert!(grf.iter().all(|f| (f - m * G).abs() < 1e-6 * m * G), "normal force");
+}
+
+#[test]
+fn a_rigid_block_on_an_incline_below_the_friction_angle_does_not_creep() {
+    let (m, mu) = (10.0, 0.5f64);
+    let theta = 0.8 * mu.atan();
+    let half = Vector3::new(0.2, 0.1, 0.05);
+    let gravity = Vector3::new(G * theta.sin(), 0.0, -G * theta.cos());
+    let law = RigidLaw { restitution: 0.0, friction: mu, capture_velocity: 0.01 };
+    let (model, forces) = block_on_ground(m, half, gravity, law);
+    let q0 = [0.0, 0.0, half.z, 1.0, 0.0, 0.0, 0.0];
+    let out = simulate(&model, forces, &rk45(10.0, 1e-10, 10.0), &q0, &[0.0; 6], &mut |_| {}).unwrap();
+    let x = column(&out, "block_com_x");
+    let drift = x.iter().fold(0.0f64, |d, x| d.max(x.abs()));
+    println!("incline at 0.8 of the friction angle: largest displacement {drift:.2e} m over 10 s");
+    assert!(drift < 1e-10, "{drift}");
+    assert!(out.contact_events.is_empty(), "{:?}", out.contact_events);
+    let grf = column(&out, "grf_block_x");
+    assert!(grf.iter().all(|f| (f + m * G * theta.sin()).abs() < 1e-6 * m * G), "friction holds the load");
+}
+
+#[test]
+fn the_body_formulation_refuses_rigid_contacts() {
+    let model = ball_model(1.0, 0.1, 0.5, G);
+    let forces = on_ground(&model, 0.1, RigidLaw::default());
+    let settings = Settings { formulation: Formulation::Body, ..rk45(0.1, 1e-8, 100.0) };
+    let q0 = [0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0];
+    match simulate(&model, forces, &settings, &q0, &[0.0; 6], &mut |_| {}) {
+        Err(SimError::Environment(m)) => assert!(m.contains("reduced"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+}
