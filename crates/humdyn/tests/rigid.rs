@@ -256,3 +256,180 @@ fn the_body_formulation_refuses_rigid_contacts() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The human model hanging by both palms from a bar through them: arms
+/// straight up (shoulders turned by π), the body turned about the bar by
+/// `offset` from its equilibrium (mass centre under the bar). Returns the
+/// state, the bar point and axis, and the equilibrium's mass-centre lever.
+fn hanging_human(model: &Model, offset: f64) -> (Vec<f64>, Vector3<f64>, Vector3<f64>) {
+    use humdyn::algorithms::forward_kinematics;
+    use nalgebra::{Unit, UnitQuaternion};
+    let mut q = model.pose("standing").unwrap().to_vec();
+    let up = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+    for side in ["r", "l"] {
+        let iq = model.idx_q(model.body_index(&format!("upper_arm_{side}")).unwrap());
+        q[iq..iq + 4].copy_from_slice(&[up.w, up.i, up.j, up.k]);
+    }
+    let mut d = model.data();
+    let palm = |d: &mut humdyn::Data, q: &[f64], side: &str| {
+        forward_kinematics(model, d, q).unwrap();
+        let f = &model.frames()[model.frame_index(&format!("palm_{side}")).unwrap()];
+        d.placement(f.body).act_point(&f.placement.trans)
+    };
+    let (pr, pl) = (palm(&mut d, &q, "r"), palm(&mut d, &q, "l"));
+    let o = (pr + pl) / 2.0;
+    let axis = (pl - pr).normalize();
+    // the turn about the bar that puts the mass centre under it, plus the
+    // offset
+    let r = center_of_mass(model, &mut d, &q).unwrap() - o;
+    let r_perp = r - axis * axis.dot(&r);
+    let down = -Vector3::z() + axis * axis.z;
+    let phi = axis.dot(&r_perp.cross(&down)).atan2(r_perp.dot(&down)) + offset;
+    let turn = UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), phi);
+    let p = Vector3::new(q[0], q[1], q[2]);
+    let p = o + turn * (p - o);
+    let rot = turn * UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[3], q[4], q[5], q[6]));
+    q[..7].copy_from_slice(&[p.x, p.y, p.z, rot.w, rot.i, rot.j, rot.k]);
+    (q, o, axis)
+}
+
+#[test]
+fn a_human_hanging_from_a_bar_swings_at_its_physical_pendulum_period() {
+    use humdyn::contact::Grip;
+    use humdyn::human::{HumanOptions, Sex, human};
+    use humdyn::sim::Actuation;
+    let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
+    let amplitude = 0.02;
+    let (q0, o, axis) = hanging_human(&model, amplitude);
+    let (qe, _, _) = hanging_human(&model, 0.0);
+    // the physical pendulum of the body frozen in its pose: I_O from the
+    // kinetic energy of a unit rotation about the bar, d the mass centre's
+    // distance from it
+    let mut d = model.data();
+    let mut v_unit = vec![0.0; model.nv()];
+    let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(qe[3], qe[4], qe[5], qe[6]));
+    let root = Vector3::new(qe[0], qe[1], qe[2]);
+    let w_b = rot.inverse() * axis;
+    let v_b = rot.inverse() * axis.cross(&(root - o));
+    v_unit[..6].copy_from_slice(&[w_b.x, w_b.y, w_b.z, v_b.x, v_b.y, v_b.z]);
+    let i_o = 2.0 * kinetic_energy(&model, &mut d, &qe, &v_unit).unwrap();
+    let c = center_of_mass(&model, &mut d, &qe).unwrap() - o;
+    let lever = (c - axis * axis.dot(&c)).norm();
+    let m = model.total_mass();
+    let period = 2.0 * std::f64::consts::PI * (i_o / (m * G * lever)).sqrt();
+    // finite amplitude: T (1 + θ₀²/16)
+    let expected = period * (1.0 + amplitude * amplitude / 16.0);
+
+    let mut env = Environment::new();
+    for side in ["r", "l"] {
+        let f = &model.frames()[model.frame_index(&format!("palm_{side}")).unwrap()];
+        let mut dd = model.data();
+        humdyn::algorithms::forward_kinematics(&model, &mut dd, &q0).unwrap();
+        let p = dd.placement(f.body).act_point(&f.placement.trans);
+        env.add_handhold(&model, &q0, format!("bar_{side}"), f.body, p, Grip::Spherical).unwrap();
+    }
+    let mut forces = JointForces::new(&model);
+    forces.limits = None;
+    forces.actuation = Actuation::hold_pose(&model, qe.clone(), 2e4, 6.0);
+    forces.contacts = Some(Contacts::new(&model, env).unwrap());
+    let settings = Settings {
+        duration: 3.0 * period,
+        rate: 200.0,
+        formulation: Formulation::Reduced,
+        integrator: IntegratorKind::Bdf,
+        rtol: 1e-8,
+        atol: 1e-9,
+        step: 1e-4,
+    };
+    let start = std::time::Instant::now();
+    let out = simulate(&model, forces, &settings, &q0, &vec![0.0; model.nv()], &mut |_| {}).unwrap();
+    // the swing angle of the mass centre about the bar, and its maxima
+    let (t, cx, cy, cz) = (column(&out, "time"), column(&out, "com_x"), column(&out, "com_y"), column(&out, "com_z"));
+    let down = -Vector3::z() + axis * axis.z;
+    let theta: Vec<f64> = (0..t.len())
+        .map(|i| {
+            let r = Vector3::new(cx[i], cy[i], cz[i]) - o;
+            let r = r - axis * axis.dot(&r);
+            axis.dot(&r.cross(&down)).atan2(r.dot(&down))
+        })
+        .collect();
+    let mut peaks = vec![];
+    for i in 1..t.len() - 1 {
+        if theta[i] > theta[i - 1] && theta[i] >= theta[i + 1] {
+            // parabola through the three samples
+            let (a, b, c) = (theta[i - 1], theta[i], theta[i + 1]);
+            let h = t[i + 1] - t[i];
+            peaks.push(t[i] + 0.5 * h * (a - c) / (a - 2.0 * b + c));
+        }
+    }
+    let measured = (peaks[peaks.len() - 1] - peaks[0]) / (peaks.len() - 1) as f64;
+    let drift = out.max_constraint_drift;
+    println!(
+        "hanging human: I_O = {i_o:.4} kg·m², lever {lever:.4} m, physical pendulum {expected:.6} s, swing period {measured:.6} s ({:+.2e}); grip drift {drift:.1e} m; {} peaks, {} steps, {:.1} s",
+        measured / expected - 1.0,
+        peaks.len(),
+        out.stats.steps,
+        start.elapsed().as_secs_f64()
+    );
+    // the body is held in its pose by joint stiffness (2e4 N·m/rad), not
+    // frozen: its swing is slower than the rigid pendulum's by its
+    // flexibility (4e-4 at 2e5 N·m/rad, 7e-4 at 2e4)
+    assert!(measured > expected && measured / expected - 1.0 < 1e-3, "{measured} vs {expected}");
+    assert!(drift < 1e-8, "the grips drift by {drift} m");
+}
+
+#[test]
+fn a_rod_held_by_a_revolute_grip_is_a_physical_pendulum() {
+    // a uniform rod of length L held at one end: T = 2π √(2L / 3g), with
+    // the finite-amplitude factor 1 + θ₀²/16; the grip's reaction at rest
+    // is the weight
+    use humdyn::contact::Grip;
+    use humdyn::model::{BodySpec, JointType, ModelBuilder, ModelSpec};
+    let (m, l, theta0) = (3.0, 1.2, 0.01f64);
+    let mut spec = ModelSpec::new("rod");
+    spec.gravity = Vector3::new(0.0, 0.0, -G);
+    let i_c = m * l * l / 12.0;
+    let inertia = nalgebra::Matrix3::from_diagonal(&Vector3::new(i_c, i_c, 1e-4));
+    spec.bodies.push(BodySpec::new(
+        "rod",
+        "world",
+        "rod",
+        JointType::Free,
+        Transform::identity(),
+        m,
+        Vector3::new(0.0, 0.0, -l / 2.0),
+        inertia,
+    ));
+    let model = ModelBuilder::from_spec(spec).build().unwrap();
+    // the rod's top at the origin, turned by θ₀ about y
+    let (s, c) = ((theta0 / 2.0).sin(), (theta0 / 2.0).cos());
+    let q0 = [0.0, 0.0, 0.0, c, 0.0, s, 0.0];
+    let mut env = Environment::new();
+    env.add_handhold(&model, &q0, "bar", 1, Vector3::zeros(), Grip::Revolute { axis: Vector3::y() }).unwrap();
+    let mut forces = JointForces::new(&model);
+    forces.damping = false;
+    forces.contacts = Some(Contacts::new(&model, env).unwrap());
+    let expected = 2.0 * std::f64::consts::PI * (2.0 * l / (3.0 * G)).sqrt() * (1.0 + theta0 * theta0 / 16.0);
+    let settings = Settings { duration: 3.2 * expected, ..rk45(0.0, 1e-11, 1000.0) };
+    let out = simulate(&model, forces, &settings, &q0, &[0.0; 6], &mut |_| {}).unwrap();
+    let (t, x) = (column(&out, "time"), column(&out, "rod_com_x"));
+    // downward crossings of x = 0, interpolated
+    let crossings: Vec<f64> = (1..t.len())
+        .filter(|&i| x[i - 1] > 0.0 && x[i] <= 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * x[i - 1] / (x[i - 1] - x[i]))
+        .collect();
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let y = column(&out, "rod_com_y");
+    let energy = column(&out, "total_energy");
+    let e_drift = energy.iter().fold(0.0f64, |d, e| d.max((e - energy[0]).abs()));
+    println!(
+        "rod on a revolute grip: period {measured:.9} s vs {expected:.9} s ({:+.1e}), out of plane {:.1e} m, energy drift {e_drift:.1e} J, grip drift {:.1e}",
+        measured / expected - 1.0,
+        y.iter().fold(0.0f64, |d, y| d.max(y.abs())),
+        out.max_constraint_drift
+    );
+    assert!((measured / expected - 1.0).abs() < 1e-5, "{measured} vs {expected}");
+    assert!(y.iter().all(|y| y.abs() < 1e-12));
+    assert!(e_drift < 1e-9 * m * G * l);
+    assert!(out.max_constraint_drift < 1e-10);
+}

@@ -17,8 +17,10 @@ pub const SPEED: &str = "_speed";
 ///
 /// Columns: `time` (s), `kinetic_energy`, `potential_energy` (gravity,
 /// joint springs and limit springs), `total_energy` (J),
-/// `constraint_drift` (the body formulation's largest constraint residual,
-/// m or rad; 0 in reduced coordinates), every configuration coordinate and
+/// `constraint_drift` (the largest constraint residual, m or rad: the body
+/// formulation's joints, or in reduced coordinates the closed chains'
+/// rigid contacts and handholds; 0 without them), every configuration
+/// coordinate and
 /// every velocity coordinate by name ([`Model::q_names`], and
 /// [`Model::v_names`] with the suffix `_speed`, as OpenSim's states files
 /// name speeds: `knee_r` is the angle, rad, and `knee_r_speed` its rate,

@@ -20,10 +20,6 @@ use crate::model::Model;
 /// Gauss–Newton iterations of the position projection, at most.
 const PROJECTION_ITERATIONS: usize = 4;
 
-/// Position residual below which the constraints count as satisfied, m
-/// or rad.
-const PROJECTION_TOLERANCE: f64 = 1e-12;
-
 /// The reduced-coordinate equations of motion of a model under joint forces.
 #[derive(Debug)]
 pub struct ReducedSystem<'m> {
@@ -38,6 +34,12 @@ pub struct ReducedSystem<'m> {
     free_roots: Vec<usize>,
     /// The constrained solver, when the environment has constraints.
     constrained: Option<Constrained>,
+    /// Residual of the closed chains' constraints below which they count
+    /// as satisfied and are not projected, m or rad (positions), and m/s
+    /// or rad/s per unit of the largest velocity (velocities): the run's
+    /// absolute tolerance. Projecting only past it keeps the multistep
+    /// integrator's history valid on most steps.
+    pub projection_tolerance: f64,
     /// Work space (nv, nq, constraint rows).
     a_work: Vec<f64>,
     q_work: Vec<f64>,
@@ -64,6 +66,7 @@ impl<'m> ReducedSystem<'m> {
             q_origin: vec![0.0; model.nq()],
             free_roots,
             constrained,
+            projection_tolerance: 1e-10,
             a_work: vec![0.0; model.nv()],
             q_work: vec![0.0; model.nq()],
             u_work: vec![0.0; rows],
@@ -120,6 +123,17 @@ impl<'m> ReducedSystem<'m> {
         )))
     }
 
+    /// The largest position residual of the closed chains' constraints at
+    /// `(q, v)`, m or rad (0 without constraints).
+    pub(crate) fn constraint_residual(&mut self, q: &[f64], v: &[f64]) -> f64 {
+        let Some(contacts) = self.forces.contacts.as_mut().filter(|_| self.constrained.is_some()) else {
+            return 0.0;
+        };
+        contacts.build_rows(self.model, q, v, RowSet::Projection);
+        let rows = contacts.rows();
+        rows.residual[..rows.m].iter().fold(0.0, |w: f64, r| w.max(r.abs()))
+    }
+
     /// Projects `(q, v)` onto the closed chains' constraints; returns
     /// whether they changed.
     fn project_constraints(&mut self, q: &mut [f64], v: &mut [f64]) -> Result<bool, SystemError> {
@@ -129,13 +143,17 @@ impl<'m> ReducedSystem<'m> {
             return Ok(false);
         };
         let mut changed = false;
-        cs.factor_mass(model, &self.q_origin)?;
+        let mut factored = false;
         for _ in 0..PROJECTION_ITERATIONS {
             contacts.build_rows(model, q, v, RowSet::Projection);
             let rows = contacts.rows();
             let worst = rows.residual[..rows.m].iter().fold(0.0f64, |w, r| w.max(r.abs()));
-            if rows.m == 0 || worst <= PROJECTION_TOLERANCE {
+            if rows.m == 0 || worst <= self.projection_tolerance {
                 break;
+            }
+            if !factored {
+                cs.factor_mass(model, &self.q_origin)?;
+                factored = true;
             }
             cs.delassus(rows)?;
             let dq = &mut self.a_work;
@@ -145,7 +163,9 @@ impl<'m> ReducedSystem<'m> {
             let _ = model.integrate_into(&self.q_work, dq, 1.0, q);
             changed = true;
         }
-        contacts.build_rows(model, q, v, RowSet::Projection);
+        if changed {
+            contacts.build_rows(model, q, v, RowSet::Projection);
+        }
         let rows = contacts.rows();
         let rate = |i: usize| (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum::<f64>();
         let scale = v.iter().fold(1.0f64, |s, x| s.max(x.abs()));
@@ -153,7 +173,10 @@ impl<'m> ReducedSystem<'m> {
         for i in 0..m {
             self.u_work[i] = rate(i);
         }
-        if self.u_work[..m].iter().any(|u| u.abs() > PROJECTION_TOLERANCE * scale) {
+        if self.u_work[..m].iter().any(|u| u.abs() > self.projection_tolerance * scale) {
+            if !factored {
+                cs.factor_mass(model, &self.q_origin)?;
+            }
             cs.delassus(rows)?;
             let u = &self.u_work;
             cs.correct(m, |i| u[i], v);

@@ -198,8 +198,9 @@ pub struct Outcome {
     pub recording: Recording,
     /// The integrator's work.
     pub stats: Stats,
-    /// Largest constraint residual seen in the samples (body formulation),
-    /// m or rad.
+    /// Largest constraint residual seen in the samples (the body
+    /// formulation's joints; in reduced coordinates the closed chains'
+    /// rigid contacts and handholds), m or rad.
     pub max_constraint_drift: f64,
     /// Events handled: joint-limit crossings.
     pub limit_events: u64,
@@ -359,7 +360,7 @@ impl Simulated for ReducedSystem<'_> {
         q.copy_from_slice(&y[..nq]);
         v.copy_from_slice(&y[nq..]);
         let _ = self.model().normalize(q);
-        0.0
+        self.constraint_residual(q, v)
     }
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
         let nq = self.model().nq();
@@ -410,17 +411,17 @@ pub fn simulate(
     let tol = Tolerances::new(settings.rtol, settings.atol);
     match (settings.formulation, settings.integrator) {
         (Formulation::Reduced, IntegratorKind::Bdf) => {
-            let mut sys = Explicit::new(Mechanical(ReducedSystem::new(model, forces)));
+            let mut sys = Explicit::new(Mechanical(reduced(model, forces, settings)));
             let mut int = Bdf::new(BdfOptions { tolerances: tol, ..Default::default() });
             drive(&mut sys, &mut int, settings, &q, v0, progress)
         }
         (Formulation::Reduced, IntegratorKind::Rk45) => {
-            let mut sys = Mechanical(ReducedSystem::new(model, forces));
+            let mut sys = Mechanical(reduced(model, forces, settings));
             let mut int = Dopri5::new(Dopri5Options { tolerances: tol, ..Default::default() });
             drive(&mut sys, &mut int, settings, &q, v0, progress)
         }
         (Formulation::Reduced, IntegratorKind::SemiImplicit) => {
-            let mut sys = ReducedSystem::new(model, forces);
+            let mut sys = reduced(model, forces, settings);
             let mut int = SemiImplicitEuler::new(settings.step);
             drive(&mut sys, &mut int, settings, &q, v0, progress)
         }
@@ -451,6 +452,16 @@ pub fn simulate(
             }
         }
     }
+}
+
+/// The reduced system of a run: its constraints projected past the run's
+/// absolute tolerance (the semi-implicit Euler step's: 1e-10).
+fn reduced<'m>(model: &'m Model, forces: JointForces, settings: &Settings) -> ReducedSystem<'m> {
+    let mut sys = ReducedSystem::new(model, forces);
+    if settings.integrator != IntegratorKind::SemiImplicit {
+        sys.projection_tolerance = settings.atol;
+    }
+    sys
 }
 
 /// The output samples: the times `t0 + k / rate` up to the end, taken
