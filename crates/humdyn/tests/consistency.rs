@@ -200,14 +200,27 @@ fn coupled_chain_model_equals_rnea_with_the_same_reactions() {
                 );
             }
         }
-        // every dof belongs to exactly one chain
+        // every dof of the chains' trees belongs to exactly one chain (other
+        // trees, a ball or a bed beside the body, to none)
         let mut count = vec![0; model.nv()];
         for c in model.chains() {
             for &d in &c.dofs {
                 count[d] += 1;
             }
         }
-        assert!(count.iter().all(|&c| c == 1), "{name}: chains do not partition the dofs: {count:?}");
+        let tree = |mut b: usize| {
+            while model.parents()[b] != 0 {
+                b = model.parents()[b];
+            }
+            b
+        };
+        let chained: Vec<usize> = model.chains().iter().flat_map(|c| c.bodies.iter().map(|&b| tree(b))).collect();
+        for b in 1..model.nbodies() {
+            let want = usize::from(chained.contains(&tree(b)));
+            for d in model.idx_v(b)..model.idx_v(b) + model.nv_of(b) {
+                assert_eq!(count[d], want, "{name}: chains do not partition the dofs: {count:?}");
+            }
+        }
     }
 }
 

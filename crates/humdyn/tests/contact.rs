@@ -240,49 +240,68 @@ fn balanced_standing(model: &Model, env: &Environment, depth: f64) -> Vec<f64> {
 }
 
 #[test]
-fn a_standing_human_on_compliant_ground_carries_its_weight_over_its_feet() {
+fn a_standing_human_on_compliant_ground_comes_to_rest_over_its_feet() {
     use humdyn::human::{HumanOptions, Sex, human};
     use humdyn::sim::Actuation;
     let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
-    let law = CompliantLaw::default();
-    let mut env = Environment::new();
-    let ground = env.add_ground(0.0, Vector3::z());
-    env.add_human_feet(&model, ground, law).unwrap();
     let weight = model.total_mass() * 9.81;
+    let feet = |law: CompliantLaw| {
+        let mut env = Environment::new();
+        let ground = env.add_ground(0.0, Vector3::z());
+        env.add_human_feet(&model, ground, law).unwrap();
+        env
+    };
+    let law = CompliantLaw::default();
+    let env = feet(law);
     let q0 = balanced_standing(&model, &env, resting_depth(&law, weight, env.contacts.len() as f64));
-    let mut forces = JointForces::new(&model);
+    let (lo, hi) = support_x(&model, &q0);
     // a passive body folds: a posture controller holds the pose (stiff
     // enough for the ankles to carry the whole body)
-    forces.actuation = Actuation::hold_pose(&model, q0.clone(), 20000.0, 2000.0);
-    forces.contacts = Some(Contacts::new(&model, env).unwrap());
-    let s = settings(Formulation::Reduced, IntegratorKind::Bdf, 10.0, 1e-7, 10.0);
-    let out = simulate(&model, forces, &s, &q0, &vec![0.0; model.nv()], &mut |_| {}).unwrap();
+    let run = |law: CompliantLaw, q: &[f64], v: &[f64], duration: f64| {
+        let mut forces = JointForces::new(&model);
+        forces.actuation = Actuation::hold_pose(&model, q0.clone(), 20000.0, 2000.0);
+        forces.contacts = Some(Contacts::new(&model, feet(law)).unwrap());
+        let s = settings(Formulation::Reduced, IntegratorKind::Bdf, duration, 1e-7, 50.0);
+        simulate(&model, forces, &s, q, v, &mut |_| {}).unwrap()
+    };
+    let range =
+        |x: &[f64]| x.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - x.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    // from the constructed pose the tissues settle and the body rocks on
+    // its compliant feet, damped only by the contacts' Hunt–Crossley
+    // dissipation (damping ratio ≈ 0.04 for that rocking): its range over
+    // 2–4 s and over 8–10 s
+    let out = run(law, &q0, &vec![0.0; model.nv()], 10.0);
+    let x = column(&out, "root_x");
+    let (early, late) = (range(&x[100..=200]), range(&x[400..=500]));
+    assert!(late < early, "sway {early} then {late}");
+    // settled (4 s with thirty times the dissipation: about critical), it stays at rest for
+    // 10 s under the default law: no drift, no jitter
+    let settle = run(CompliantLaw { dissipation: 30.0 * law.dissipation, ..law }, &q0, &vec![0.0; model.nv()], 4.0);
+    let (q1, v1) = common::recorded_state(&model, &settle, settle.recording.len() - 1);
+    let out = run(law, &q1, &v1, 10.0);
     let grf: Vec<f64> =
         column(&out, "grf_foot_r_z").iter().zip(column(&out, "grf_foot_l_z")).map(|(r, l)| r + l).collect();
-    let n = grf.len() - 1;
     let x = column(&out, "root_x");
-    // the fore-aft sway of the whole body rocking on its compliant feet,
-    // lightly damped by the Hunt–Crossley dissipation: its range over
-    // 2–4 s and over 8–10 s
-    let range = |a: usize, b: usize| {
-        let w = &x[a..=b];
-        w.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - w.iter().fold(f64::INFINITY, |m, v| m.min(*v))
-    };
-    let (early, late) = (range(20, 40), range(80, 100));
-    let (cx_r, cx_l) = (column(&out, "cop_foot_r_x")[n], column(&out, "cop_foot_l_x")[n]);
-    // the support polygon's fore-aft extent: the foot contact points
-    let (lo, hi) = support_x(&model, &q0);
+    let z = column(&out, "root_z");
+    let n = grf.len() - 1;
+    let grf_err = grf.iter().fold(0.0f64, |e, f| e.max((f - weight).abs() / weight));
+    let (cx_r, cx_l) = (column(&out, "cop_foot_r_x"), column(&out, "cop_foot_l_x"));
+    let speed =
+        (0..model.nv()).map(|k| column(&out, &format!("{}_speed", model.v_names()[k]))[n].abs()).fold(0.0f64, f64::max);
     println!(
-        "standing 10 s: GRF {:.4} N at the end (weight {weight:.4} N, {:+.2e}), CoP x {cx_r:.4} / {cx_l:.4} m in [{lo:.4}, {hi:.4}], fore-aft sway range {early:.2e} m (2–4 s) then {late:.2e} m (8–10 s); {} steps, {} contact events",
-        grf[n],
-        (grf[n] - weight) / weight,
+        "standing: from the built pose sway range {early:.2e} m (2–4 s) then {late:.2e} m (8–10 s); settled, over 10 s: sway range {:.2e} m, height range {:.2e} m, GRF within {grf_err:.2e} of the weight, CoP x {:.4} / {:.4} m in [{lo:.4}, {hi:.4}], largest speed at the end {speed:.1e}; {} steps, {} contact events",
+        range(&x),
+        range(&z),
+        cx_r[n],
+        cx_l[n],
         out.stats.steps,
         out.contact_events.len()
     );
-    assert!(((grf[n] - weight) / weight).abs() < 1e-3);
-    assert!(cx_r > lo && cx_r < hi && cx_l > lo && cx_l < hi);
-    assert!(late < early && late < 2e-3, "sway {early} then {late}");
-    assert!(out.contact_events.iter().all(|e| e.to.is_closed()), "a foot contact opened");
+    assert!(grf_err < 1e-3, "GRF {grf_err}");
+    assert!(cx_r.iter().chain(&cx_l).all(|c| *c > lo && *c < hi), "CoP outside the feet");
+    assert!(range(&x) < 1e-6 && range(&z) < 1e-6, "sway {} m, height {} m", range(&x), range(&z));
+    assert!(speed < 1e-9, "still moving: {speed}");
+    assert!(out.contact_events.is_empty(), "{:?}", out.contact_events);
 }
 
 /// The fore-aft extent (world x) of the foot contact points at `q`.
@@ -461,4 +480,47 @@ fn contact_forces_reduce_to_the_generalized_forces_rnea_gives() {
     println!("{closed} closed foot contacts: generalized forces agree with RNEA to {err:.2e} (largest {scale:.1})");
     assert!(closed > 0 && scale > 1.0);
     assert!(err < 1e-10 * scale, "{err}");
+}
+
+#[test]
+fn a_human_lands_on_a_trampoline_bed_rebounds_and_lands_again() {
+    use humdyn::contact::{TrampolineBed, add_trampoline_bed};
+    use humdyn::human::{HumanOptions, Sex, human};
+    use humdyn::sim::Actuation;
+    let person = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
+    let mut spec = person.spec().clone();
+    let bed = TrampolineBed { height: 0.0, ..Default::default() };
+    add_trampoline_bed(&mut spec, "bed", &bed);
+    let model = ModelBuilder::from_spec(spec).build().unwrap();
+    let b = model.body_index("bed").unwrap();
+    let mut env = Environment::new();
+    let top = env.add_surface("bed", b, Transform::identity(), humdyn::contact::SurfaceShape::Plane);
+    env.add_human_feet(&model, top, CompliantLaw::default()).unwrap();
+    let drop = 0.3;
+    let q0 = balanced_standing(&model, &env, -drop);
+    let bound = env.penetration_bound;
+    let mut forces = JointForces::new(&model);
+    forces.actuation = Actuation::hold_pose(&model, q0.clone(), 20000.0, 2000.0);
+    forces.contacts = Some(Contacts::new(&model, env).unwrap());
+    let s = settings(Formulation::Reduced, IntegratorKind::Bdf, 3.0, 1e-7, 200.0);
+    let out = simulate(&model, forces, &s, &q0, &vec![0.0; model.nv()], &mut |_| {}).unwrap();
+    // the feet's first touchdown, lift-off, second touchdown
+    let heel: Vec<(f64, bool)> =
+        out.contact_events.iter().filter(|e| e.contact == "heel_r").map(|e| (e.t, e.to.is_closed())).collect();
+    let t_fall = (2.0 * drop / 9.81).sqrt();
+    let pen = column(&out, "max_penetration");
+    let deepest = pen.iter().fold(0.0f64, |d, p| d.max(*p));
+    let bed_z = column(&out, "bed");
+    let lowest = bed_z.iter().fold(0.0f64, |d, z| d.min(*z));
+    let com = column(&out, "com_z");
+    println!(
+        "trampoline: heel_r events {heel:?} (free fall {t_fall:.4} s), deepest penetration {deepest:.4} m (bound {bound} m), bed down to {lowest:.3} m, CoM {:.3} → {:.3} m",
+        com[0],
+        com.iter().skip(1).fold(f64::NEG_INFINITY, |m, z| m.max(*z))
+    );
+    assert!((heel[0].0 - t_fall).abs() < 0.02 && heel[0].1, "first touchdown {heel:?}");
+    let lift = heel.iter().position(|e| !e.1).expect("a lift-off");
+    assert!(heel[lift + 1..].iter().any(|e| e.1), "no second landing: {heel:?}");
+    assert!(deepest < bound, "{deepest}");
+    assert!(lowest < -0.2, "the bed did not carry the landing: {lowest}");
 }

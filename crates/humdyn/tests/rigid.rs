@@ -6,6 +6,7 @@
 mod common;
 
 use common::bodies::{ball_model, block_on_ground};
+use common::recorded_state;
 use humdyn::Model;
 use humdyn::algorithms::{center_of_mass, centroidal_momentum, kinetic_energy};
 use humdyn::contact::{Contact, ContactShape, Contacts, Environment, RigidLaw};
@@ -87,17 +88,6 @@ fn check_impact(
     e_lin.max(e_ang).max(e_energy)
 }
 
-/// The reduced state of recorded row `i`.
-fn state(model: &Model, out: &Outcome, i: usize) -> (Vec<f64>, Vec<f64>) {
-    let cols = out.recording.columns();
-    let row = out.recording.row(i);
-    let at = |n: &str| row[cols.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"))];
-    (
-        model.q_names().iter().map(|n| at(n)).collect(),
-        model.v_names().iter().map(|n| at(&format!("{n}_speed"))).collect(),
-    )
-}
-
 #[test]
 fn a_rigid_ball_rebounds_to_e_squared_of_its_height() {
     let (m, r, h) = (0.45, 0.11, 1.0);
@@ -177,8 +167,8 @@ fn an_impact_impulse_equals_the_momentum_it_changes() {
         let imp = &out.impacts[0];
         let t = column(&out, "time");
         let i = t.iter().position(|&s| s > imp.t).unwrap();
-        let (qb, vb) = state(&model, &out, i - 1);
-        let (qa, va) = state(&model, &out, i);
+        let (qb, vb) = recorded_state(&model, &out, i - 1);
+        let (qa, va) = recorded_state(&model, &out, i);
         let (p0, _, c0) = momentum(&model, &qb, &vb);
         let c = c0 + p0 / m * (imp.t - t[i - 1]);
         let err = check_impact(&model, imp, (&qb, &vb), (&qa, &va), c);

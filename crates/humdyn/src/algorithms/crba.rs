@@ -83,7 +83,9 @@ pub fn crba<'d, S: Real>(model: &Model<S>, data: &'d mut Data<S>, q: &[S]) -> Re
                 set(k, j, cdof[j].dot(&f));
             }
             let mut rest = ancestors;
-            if free_root {
+            // (a body of another tree hanging from the world has no root
+            // dofs among its ancestors)
+            if free_root && ancestors.first() == Some(&0) {
                 for d in 0..3 {
                     set(k, d, f.ang[d]);
                     set(k, 3 + d, f.lin[d]);

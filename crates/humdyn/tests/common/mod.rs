@@ -35,7 +35,8 @@ pub fn random_trees(seed: u64) -> Vec<Model> {
     out
 }
 
-/// Every test model: random trees and the two shipped humanoids, floating.
+/// Every test model: random trees, the two shipped humanoids (floating),
+/// the human model and its variants, and a model of several trees.
 pub fn all_models() -> Vec<(String, Model)> {
     let mut out: Vec<(String, Model)> =
         random_trees(7).into_iter().enumerate().map(|(k, m)| (format!("random_tree_{k}"), m)).collect();
@@ -49,6 +50,12 @@ pub fn all_models() -> Vec<(String, Model)> {
     o.three_dof = ThreeDof::Euler;
     o.inertia = InertiaModel::Ellipsoids;
     out.push(("human_variant".into(), human(&o).expect("human variant")));
+    // several trees hanging from the world: the human, a trampoline bed
+    // and a free ball
+    let mut spec = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).expect("human").spec().clone();
+    humdyn::contact::add_trampoline_bed(&mut spec, "bed", &humdyn::contact::TrampolineBed::default());
+    humdyn::contact::add_ball(&mut spec, "ball", 0.45, 0.11, nalgebra::Vector3::new(1.0, 0.5, 0.3));
+    out.push(("human_bed_ball".into(), humdyn::model::ModelBuilder::from_spec(spec).build().expect("three trees")));
     out
 }
 
@@ -69,4 +76,15 @@ pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+/// The reduced state `(q, v)` of row `i` of a run's recording.
+pub fn recorded_state(model: &Model, out: &humdyn::sim::Outcome, i: usize) -> (Vec<f64>, Vec<f64>) {
+    let cols = out.recording.columns();
+    let row = out.recording.row(i);
+    let at = |n: &str| row[cols.iter().position(|c| c == n).unwrap_or_else(|| panic!("column {n}"))];
+    (
+        model.q_names().iter().map(|n| at(n)).collect(),
+        model.v_names().iter().map(|n| at(&format!("{n}_speed"))).collect(),
+    )
 }
