@@ -423,3 +423,65 @@ fn a_rod_held_by_a_revolute_grip_is_a_physical_pendulum() {
     assert!(e_drift < 1e-9 * m * G * l);
     assert!(out.max_constraint_drift < 1e-10);
 }
+
+#[test]
+fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change() {
+    // thrown feet first at the ground, tilted so that the contacts close
+    // one after another, without gravity; each foot contact rigid and
+    // plastic (or bouncy): every impact's impulses against the change of
+    // the whole body's linear and angular momentum from its state before
+    // and after
+    use humdyn::human::{HumanOptions, Sex, human};
+    use humdyn::sim::Actuation;
+    use nalgebra::UnitQuaternion;
+    let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
+    let mut q0 = model.pose("standing").unwrap().to_vec();
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.08)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.05);
+    let r = tilt * UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q0[3], q0[4], q0[5], q0[6]));
+    q0[3..7].copy_from_slice(&[r.w, r.i, r.j, r.k]);
+    q0[2] += 0.1;
+    let mut worst: f64 = 0.0;
+    for e in [0.0, 0.4] {
+        let mut spec = model.spec().clone();
+        spec.gravity = Vector3::zeros();
+        let model = humdyn::model::ModelBuilder::from_spec(spec).build().unwrap();
+        let mut env = Environment::new();
+        let ground = env.add_ground(0.0, Vector3::z());
+        env.add_human_feet(&model, ground, RigidLaw { restitution: e, friction: 0.6, capture_velocity: 0.05 }).unwrap();
+        let mut forces = JointForces::new(&model);
+        forces.actuation = Actuation::hold_pose(&model, q0.clone(), 2e4, 2e2);
+        forces.contacts = Some(Contacts::new(&model, env).unwrap());
+        // moving down at 1.5 m/s (world), expressed in the root frame
+        let mut v0 = vec![0.0; model.nv()];
+        let down = r.inverse() * Vector3::new(0.3, 0.0, -1.5);
+        v0[3..6].copy_from_slice(down.as_slice());
+        let settings = Settings { integrator: IntegratorKind::Bdf, ..rk45(0.4, 1e-8, 100.0) };
+        let out = simulate(&model, forces, &settings, &q0, &v0, &mut |_| {}).unwrap();
+        assert!(out.impacts.len() >= 2, "e = {e}: {} impacts", out.impacts.len());
+        for imp in &out.impacts {
+            let (p0, l0, c) = momentum(&model, &imp.q, &imp.v_before);
+            let (p1, l1, _) = momentum(&model, &imp.q, &imp.v_after);
+            let moment: Vector3<f64> = imp.contacts.iter().map(|p| (p.point - c).cross(&p.impulse)).sum();
+            let scale = model.total_mass() * 1.5;
+            let e_lin = (p1 - p0 - imp.impulse).norm() / scale;
+            let e_ang = (l1 - l0 - moment).norm() / scale;
+            let mut d = model.data();
+            let t0 = kinetic_energy(&model, &mut d, &imp.q, &imp.v_before).unwrap();
+            let t1 = kinetic_energy(&model, &mut d, &imp.q, &imp.v_after).unwrap();
+            let e_energy = ((t0 - t1) - imp.energy_lost).abs() / t0;
+            assert!(t1 <= t0 * (1.0 + 1e-12), "e = {e}: energy gained at {}: {t0} -> {t1}", imp.t);
+            worst = worst.max(e_lin).max(e_ang).max(e_energy);
+            println!(
+                "e = {e}: impact at {:.5} s on {} contacts, impulse {:.3} N·s, energy lost {:.3} J ({:.1} %), errors {e_lin:.1e} / {e_ang:.1e} / {e_energy:.1e}{}",
+                imp.t,
+                imp.contacts.len(),
+                imp.impulse.norm(),
+                imp.energy_lost,
+                100.0 * imp.energy_lost / t0,
+                if imp.blended { " (blended)" } else { "" }
+            );
+        }
+    }
+    assert!(worst < 1e-9, "{worst}");
+}

@@ -333,8 +333,9 @@ impl Contacts {
     /// The event functions at `(q, v)` into `g`, two per contact. Each is
     /// positive while the contact keeps its status and falls through zero
     /// when it changes: open — `ε_d − δ` (touchdown at depth `ε_d`; a
-    /// rigid contact moving away reads `ε_d − min(δ, 0)`, since it leaves
-    /// a rebound from its touchdown depth);
+    /// rigid contact not approaching faster than `ε_v` reads
+    /// `ε_d − min(δ, 0)`, since it leaves a rebound or a lift-off from its
+    /// touchdown depth);
     /// closed — `δ + ε_d` (compliant: lift-off at separation `ε_d`) or
     /// `λ_n + ε_f` (rigid: lift-off when the normal force `λ_n` of the
     /// last constraint solve vanishes); sticking — `μ f_n − ‖f_t‖`
@@ -369,7 +370,7 @@ impl Contacts {
         let g0 = match (status.is_closed(), c.law.rigid()) {
             // a rigid contact that rebounded leaves from its touchdown
             // depth: while it separates only a depth beyond it counts
-            (false, Some(_)) if vel.dot(&t.normal) > 0.0 => DEPTH_MARGIN - t.depth.min(0.0),
+            (false, Some(_)) if vel.dot(&t.normal) >= -SPEED_MARGIN => DEPTH_MARGIN - t.depth.min(0.0),
             (false, _) => DEPTH_MARGIN - t.depth,
             (true, None) => t.depth + DEPTH_MARGIN,
             (true, Some(_)) => force(status).dot(&t.normal) + FORCE_MARGIN,

@@ -258,12 +258,22 @@ impl<'m> ReducedSystem<'m> {
                 }
             }
         }
+        let v_before = v.to_vec();
         cs.add_impulse(m, &sol.lambda, v);
         for (k, closed, vt) in after {
             contacts.close_after_impact(k, closed, vt);
         }
         let impulse = parts.iter().map(|p| p.impulse).sum();
-        Ok(Some(Impact { t, contacts: parts, impulse, energy_lost: -sol.energy_change, blended: sol.blended }))
+        Ok(Some(Impact {
+            t,
+            contacts: parts,
+            impulse,
+            energy_lost: (-sol.energy_change).max(0.0),
+            blended: sol.blended,
+            q: q.to_vec(),
+            v_before,
+            v_after: v.to_vec(),
+        }))
     }
 
     /// Handles event `index` crossed in `direction` at `t` with state

@@ -228,6 +228,12 @@ pub struct Impact {
     /// impulse was blended towards the plastic one (see
     /// [`crate::contact::impact`]).
     pub blended: bool,
+    /// The configuration at the impact (nq).
+    pub q: Vec<f64>,
+    /// The velocities before (nv).
+    pub v_before: Vec<f64>,
+    /// The velocities after (nv).
+    pub v_after: Vec<f64>,
 }
 
 /// The impulse on a body at one contact or handhold.
