@@ -485,3 +485,62 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
     }
     assert!(worst < 1e-9, "{worst}");
 }
+
+#[test]
+fn scenario_files_describe_rigid_contacts_and_handholds_and_name_bad_keys_with_their_line() {
+    use humdyn::io::scenario::{Scenario, parse};
+    let text = r#"
+[body]
+human = { height = 1.75, mass = 70.0, sex = "male" }
+[initial]
+pose = "standing"
+coordinates = { root_z = 1.0 }
+[forces]
+hold_pose = { stiffness = 2e4, damping = 2e3 }
+[environment]
+rigid = { restitution = 0.0, friction = 0.8 }
+[simulation]
+duration = 0.3
+integrator = "bdf"
+"#;
+    let sc = Scenario::from_spec(&parse(text).unwrap(), std::path::Path::new(".")).unwrap();
+    let out = simulate(&sc.model, sc.forces, &sc.settings, &sc.q0, &sc.v0, &mut |_| {}).unwrap();
+    // the soles start 7 cm up: they land at √(2 · 0.07 / g) with an impact
+    let first = out.impacts.first().expect("an impact");
+    println!(
+        "rigid scenario: {} impacts, the first at {:.4} s losing {:.2} J; deepest penetration {:.1e} m",
+        out.impacts.len(),
+        first.t,
+        first.energy_lost,
+        column(&out, "max_penetration").iter().fold(0.0f64, |m, v| m.max(*v))
+    );
+    assert!(first.energy_lost > 0.0);
+    let dir = std::env::temp_dir().join(format!("humdyn-rigid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let check = |body: &str, key: &str, line: usize| {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, body).unwrap();
+        let Err(err) = Scenario::from_file(&path) else { panic!("{key}: no error") };
+        let err = err.to_string();
+        assert!(err.contains(key) && err.contains(&format!(":{line}")), "{key} at line {line}: {err}");
+    };
+    let hanging = r#"
+[body]
+human = { height = 1.75, mass = 70.0, sex = "male" }
+[environment]
+feet = false
+[[environment.handhold]]
+site = "palm_r"
+[[environment.handhold]]
+site = "palm_l"
+grip = "revolute"
+axis = [0.0, 0.0, 0.0]
+"#;
+    check(hanging, "environment.handhold[1].axis", 11);
+    check(&hanging.replace("site = \"palm_l\"", "site = \"palm_x\""), "environment.handhold[1].site", 9);
+    check(&hanging.replace("grip = \"revolute\"", "grip = \"hinge\""), "environment.handhold[1].grip", 10);
+    check(&text.replace("restitution = 0.0", "restitution = 2.0"), "environment.rigid.restitution", 10);
+    check(&text.replace("[environment]", "[environment]\nsegments = true"), "environment.segments", 10);
+    check(&text.replace("integrator = \"bdf\"", "formulation = \"body\""), "simulation.formulation", 13);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -21,6 +21,7 @@
 
 use super::environment::{Environment, Grip};
 use super::geometry::ContactShape;
+use super::lcp::Block;
 use super::set::ContactStatus;
 use crate::Data;
 use crate::algorithms::jacobian::{Reference, point_jacobian_current};
@@ -75,6 +76,8 @@ pub(crate) struct Rows {
     pub force: Vec<Vector3<f64>>,
     /// What each row is.
     pub kind: Vec<RowKind>,
+    /// The friction coefficient of a contact's normal row.
+    pub friction: Vec<f64>,
 }
 
 /// Regularisation of a rigid contact's slip direction: `u = (v_t + ε u₀)/‖·‖`,
@@ -94,6 +97,23 @@ impl Rows {
             dir: vec![Vector3::zeros(); max],
             force: vec![Vector3::zeros(); max],
             kind: vec![RowKind::Normal(0); max],
+            friction: vec![0.0; max],
+        }
+    }
+
+    /// The complementarity blocks of the rows into `out`: a normal row
+    /// with its tangents, a normal row alone (slipping), a handhold row.
+    pub(crate) fn blocks(&self, out: &mut Vec<Block>) {
+        out.clear();
+        for r in 0..self.m {
+            match self.kind[r] {
+                RowKind::Normal(_) if r + 1 < self.m && matches!(self.kind[r + 1], RowKind::Tangent(..)) => {
+                    out.push(Block::Contact { normal: r, friction: self.friction[r] })
+                }
+                RowKind::Normal(_) => out.push(Block::Normal { row: r }),
+                RowKind::Tangent(..) => {}
+                RowKind::Hold(..) => out.push(Block::Bilateral { row: r }),
+            }
         }
     }
 
@@ -173,7 +193,8 @@ pub(crate) fn build(
             (RowSet::Dynamics, ContactStatus::Slip { direction }) => {
                 let vt = w - n * w.dot(&n);
                 let u = (vt + direction * SLIP_REGULARISATION).try_normalize(0.0).unwrap_or(direction);
-                rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n - u * law.friction);
+                let r = rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n - u * law.friction);
+                rows.friction[r] = law.friction;
             }
             (RowSet::Impact(_), _) | (_, ContactStatus::Stick { .. }) => {
                 // a sticking contact's tangential residual: its offset from
@@ -182,7 +203,8 @@ pub(crate) fn build(
                     ContactStatus::Stick { anchor } => p - xs.act_point(&anchor),
                     _ => Vector3::zeros(),
                 };
-                rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n);
+                let r = rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n);
+                rows.friction[r] = law.friction;
                 for (j, d) in tangents.iter().enumerate() {
                     rows.push(RowKind::Tangent(k, j), *d, bias(d), d.dot(&offset), *d);
                 }

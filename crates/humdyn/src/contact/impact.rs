@@ -8,9 +8,8 @@
 //! `0 ≤ Λ_n ⊥ u_n⁺ + e u_n⁻ ≥ 0` for an approaching contact (`u_n⁻ < 0`;
 //! `u_n⁺ ≥ 0` otherwise), and Coulomb's cone with maximal dissipation,
 //! `‖Λ_t‖ ≤ μ Λ_n`, `u_t⁺ = 0` inside it, `Λ_t` against `u_t⁺` on it;
-//! handhold rows keep `u⁺ = 0`. Solved by projected Gauss–Seidel
-//! (contact by contact, the tangential pair as one 2 × 2 block projected
-//! on the disc) to round-off.
+//! handhold rows keep `u⁺ = 0`: the problem of [`super::lcp`], solved to
+//! round-off.
 //!
 //! Two rules make it physical: a contact that would leave slower than its
 //! capture velocity is solved again as plastic (`e = 0`) and stays
@@ -21,34 +20,17 @@
 //! largest `s ∈ [0, 1]` that keeps `ΔT ≤ 0` (both satisfy `u_n⁺ ≥ 0`, so
 //! the blend does).
 
+use super::lcp::{self, Block};
 use nalgebra::DMatrix;
 
-/// One block of rows of an impact.
+/// Restitution and capture velocity of a contact block of an impact.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Block {
-    /// A contact: its normal row and the two tangent rows after it.
-    Contact {
-        /// The normal row.
-        normal: usize,
-        /// Coefficient of restitution.
-        restitution: f64,
-        /// Friction coefficient.
-        friction: f64,
-        /// Capture velocity, m/s.
-        capture: f64,
-    },
-    /// A bilateral row (a handhold): `u⁺ = 0`.
-    Bilateral {
-        /// The row.
-        row: usize,
-    },
+pub(crate) struct Bounce {
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// Capture velocity, m/s.
+    pub capture: f64,
 }
-
-/// Largest number of Gauss–Seidel sweeps.
-const MAX_SWEEPS: usize = 100_000;
-
-/// Relative change of the impulses at which the sweeps stop.
-const TOLERANCE: f64 = 1e-15;
 
 /// The impulse of an impact.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,26 +49,25 @@ pub(crate) struct Solution {
 }
 
 /// Solves the impact of `blocks` over the first `m` rows of `w` with
-/// velocities `u_minus` before it.
-pub(crate) fn solve(w: &DMatrix<f64>, m: usize, u_minus: &[f64], blocks: &[Block]) -> Solution {
+/// velocities `u_minus` before it; `bounce` per block (read for contact
+/// blocks).
+pub(crate) fn solve(w: &DMatrix<f64>, m: usize, u_minus: &[f64], blocks: &[Block], bounce: &[Bounce]) -> Solution {
     // the lowest normal velocity after the impact, per block
     let mut target: Vec<f64> = blocks
         .iter()
-        .map(|b| match *b {
-            Block::Contact { normal, restitution, .. } => (-restitution * u_minus[normal]).max(0.0),
-            Block::Bilateral { .. } => 0.0,
-        })
+        .zip(bounce)
+        .map(|(b, e)| b.normal().map_or(0.0, |n| (-e.restitution * u_minus[n]).max(0.0)))
         .collect();
     let mut lambda = vec![0.0; m];
     let mut u = vec![0.0; m];
     loop {
-        sweeps(w, m, u_minus, blocks, &target, &mut lambda, &mut u);
+        lcp::solve(w, m, u_minus, blocks, &target, &mut lambda, &mut u);
         // captured: leaving slower than the capture velocity
         let mut again = false;
-        for (b, t) in blocks.iter().zip(target.iter_mut()) {
-            if let Block::Contact { normal, capture, .. } = *b
+        for ((b, e), t) in blocks.iter().zip(bounce).zip(target.iter_mut()) {
+            if let Some(n) = b.normal()
                 && *t > 0.0
-                && u[normal] < capture
+                && u[n] < e.capture
             {
                 *t = 0.0;
                 again = true;
@@ -102,7 +83,7 @@ pub(crate) fn solve(w: &DMatrix<f64>, m: usize, u_minus: &[f64], blocks: &[Block
     if energy_change > 0.0 {
         let plastic = vec![0.0; blocks.len()];
         let (mut l0, mut u0) = (vec![0.0; m], vec![0.0; m]);
-        sweeps(w, m, u_minus, blocks, &plastic, &mut l0, &mut u0);
+        lcp::solve(w, m, u_minus, blocks, &plastic, &mut l0, &mut u0);
         // ΔT(s) = a s² + b s + c along Λ(s) = Λ₀ + s (Λ_e − Λ₀)
         let d: Vec<f64> = (0..m).map(|r| lambda[r] - l0[r]).collect();
         let wd: Vec<f64> = (0..m).map(|i| (0..m).map(|j| w[(i, j)] * d[j]).sum()).collect();
@@ -124,87 +105,8 @@ pub(crate) fn solve(w: &DMatrix<f64>, m: usize, u_minus: &[f64], blocks: &[Block
         energy_change = energy(&lambda, &u).min(0.0);
         blended = true;
     }
-    let closed = blocks
-        .iter()
-        .map(|b| match *b {
-            Block::Contact { normal, capture, .. } => u[normal] < capture,
-            Block::Bilateral { .. } => true,
-        })
-        .collect();
+    let closed = blocks.iter().zip(bounce).map(|(b, e)| b.normal().is_none_or(|n| u[n] < e.capture)).collect();
     Solution { lambda, u_plus: u, closed, energy_change, blended }
-}
-
-/// Projected Gauss–Seidel sweeps to convergence; `u` is kept equal to
-/// `u⁻ + W Λ`.
-fn sweeps(
-    w: &DMatrix<f64>,
-    m: usize,
-    u_minus: &[f64],
-    blocks: &[Block],
-    target: &[f64],
-    lambda: &mut [f64],
-    u: &mut [f64],
-) {
-    let update = |u: &mut [f64], r: usize, delta: f64| {
-        if delta != 0.0 {
-            for (i, ui) in u.iter_mut().enumerate().take(m) {
-                *ui += w[(i, r)] * delta;
-            }
-        }
-    };
-    for (i, ui) in u.iter_mut().enumerate().take(m) {
-        *ui = u_minus[i] + (0..m).map(|j| w[(i, j)] * lambda[j]).sum::<f64>();
-    }
-    for _ in 0..MAX_SWEEPS {
-        let mut change: f64 = 0.0;
-        let mut size: f64 = f64::MIN_POSITIVE;
-        for (b, &tgt) in blocks.iter().zip(target) {
-            match *b {
-                Block::Contact { normal: n, friction, .. } => {
-                    let new = (lambda[n] - (u[n] - tgt) / w[(n, n)]).max(0.0);
-                    let dn = new - lambda[n];
-                    lambda[n] = new;
-                    update(u, n, dn);
-                    // the tangential pair: the 2 × 2 block's step, projected
-                    // on the disc of radius μ Λ_n
-                    let (t1, t2) = (n + 1, n + 2);
-                    let (a, bb, d) = (w[(t1, t1)], w[(t1, t2)], w[(t2, t2)]);
-                    let det = a * d - bb * bb;
-                    let (r1, r2) = (u[t1], u[t2]);
-                    let (s1, s2) = if det > 1e-14 * (a * d).max(f64::MIN_POSITIVE) {
-                        ((d * r1 - bb * r2) / det, (a * r2 - bb * r1) / det)
-                    } else {
-                        (r1 / a.max(f64::MIN_POSITIVE), r2 / d.max(f64::MIN_POSITIVE))
-                    };
-                    let (mut x1, mut x2) = (lambda[t1] - s1, lambda[t2] - s2);
-                    let norm = (x1 * x1 + x2 * x2).sqrt();
-                    let bound = friction * lambda[n];
-                    if norm > bound {
-                        let f = if norm > 0.0 { bound / norm } else { 0.0 };
-                        x1 *= f;
-                        x2 *= f;
-                    }
-                    let (d1, d2) = (x1 - lambda[t1], x2 - lambda[t2]);
-                    lambda[t1] = x1;
-                    lambda[t2] = x2;
-                    update(u, t1, d1);
-                    update(u, t2, d2);
-                    change = change.max(dn.abs()).max(d1.abs()).max(d2.abs());
-                    size = size.max(lambda[n].abs());
-                }
-                Block::Bilateral { row } => {
-                    let dl = -u[row] / w[(row, row)];
-                    lambda[row] += dl;
-                    update(u, row, dl);
-                    change = change.max(dl.abs());
-                    size = size.max(lambda[row].abs());
-                }
-            }
-        }
-        if change <= TOLERANCE * size {
-            break;
-        }
-    }
 }
 
 #[cfg(test)]
@@ -219,8 +121,8 @@ mod tests {
     #[test]
     fn a_frictionless_point_rebounds_by_the_restitution() {
         for e in [0.0, 0.5, 0.9, 1.0] {
-            let block = [Block::Contact { normal: 0, restitution: e, friction: 0.0, capture: 1e-3 }];
-            let s = solve(&point(2.0), 3, &[-3.0, 1.0, 0.0], &block);
+            let block = [Block::Contact { normal: 0, friction: 0.0 }];
+            let s = solve(&point(2.0), 3, &[-3.0, 1.0, 0.0], &block, &[Bounce { restitution: e, capture: 1e-3 }]);
             assert!((s.u_plus[0] - 3.0 * e).abs() < 1e-14, "{e}: {:?}", s.u_plus);
             assert!((s.u_plus[1] - 1.0).abs() < 1e-14);
             let expected = 0.5 * 2.0 * 9.0 * (e * e - 1.0);
@@ -233,17 +135,18 @@ mod tests {
     fn friction_stops_or_slows_the_tangential_velocity() {
         // enough friction: the point sticks; too little: it slides on with
         // u_t reduced by μ Λ_n / m
-        let block = |mu| [Block::Contact { normal: 0, restitution: 0.0, friction: mu, capture: 1e-3 }];
-        let s = solve(&point(1.0), 3, &[-2.0, 1.0, 0.0], &block(1.0));
+        let block = |mu| [Block::Contact { normal: 0, friction: mu }];
+        let plastic = [Bounce { restitution: 0.0, capture: 1e-3 }];
+        let s = solve(&point(1.0), 3, &[-2.0, 1.0, 0.0], &block(1.0), &plastic);
         assert!(s.u_plus.iter().all(|u| u.abs() < 1e-14), "{:?}", s.u_plus);
-        let s = solve(&point(1.0), 3, &[-2.0, 1.0, 0.0], &block(0.2));
+        let s = solve(&point(1.0), 3, &[-2.0, 1.0, 0.0], &block(0.2), &plastic);
         assert!((s.u_plus[1] - (1.0 - 0.2 * 2.0)).abs() < 1e-14, "{:?}", s.u_plus);
     }
 
     #[test]
     fn a_slow_rebound_is_captured() {
-        let block = [Block::Contact { normal: 0, restitution: 0.5, friction: 0.0, capture: 0.1 }];
-        let s = solve(&point(1.0), 3, &[-0.1, 0.0, 0.0], &block);
+        let block = [Block::Contact { normal: 0, friction: 0.0 }];
+        let s = solve(&point(1.0), 3, &[-0.1, 0.0, 0.0], &block, &[Bounce { restitution: 0.5, capture: 0.1 }]);
         assert!(s.u_plus[0].abs() < 1e-15 && s.closed[0]);
     }
 }

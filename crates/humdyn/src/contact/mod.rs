@@ -11,6 +11,8 @@
 //! - [`set`]: the contacts at run time — statuses, forces, events;
 //! - [`constraint`]: the rows of rigid contacts and handholds for the
 //!   constrained dynamics;
+//! - [`lcp`]: the complementarity problem of rigid contacts (their
+//!   forces, their impulses);
 //! - [`impact`]: the impact map when a rigid contact closes.
 
 pub(crate) mod constraint;
@@ -18,6 +20,7 @@ pub mod environment;
 pub mod geometry;
 pub(crate) mod impact;
 pub mod law;
+pub(crate) mod lcp;
 pub mod set;
 
 pub use environment::{

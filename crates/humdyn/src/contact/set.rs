@@ -107,6 +107,10 @@ pub struct Contacts {
     acc: Vec<Force<f64>>,
     reactions: Vec<ContactReaction>,
     holds: Vec<HoldReaction>,
+    /// Per rigid contact, what its constraint's acceleration left by the
+    /// forces amounts to over its `W` diagonal (N): normal (pulling away),
+    /// tangential (sliding off).
+    excess: Vec<[f64; 2]>,
     /// Work space: every contact's touch, and the constraint rows.
     touches: Vec<Touch>,
     rows: Rows,
@@ -128,8 +132,12 @@ pub const FORCE_MARGIN: f64 = 1e-9;
 /// fraction of the Coulomb bound.
 const STICK_INSIDE: f64 = 1.0 - 1e-6;
 
-/// A rigid contact closing slower than this sticks, m/s.
-pub(crate) const RIGID_STICK_SPEED: f64 = 1e-6;
+/// Speed below which a rigid contact is at rest on its surface, m/s: it
+/// sticks when it closes, its slip has stopped, it does not approach. Above
+/// the velocity residual the constraint projection leaves (the run's
+/// absolute tolerance times the largest speed), so that noise does not
+/// switch statuses.
+pub const RIGID_SPEED_MARGIN: f64 = 1e-6;
 
 impl Contacts {
     /// The contacts of `env` on `model` (checked), all open.
@@ -150,6 +158,7 @@ impl Contacts {
             acc: vec![Force::zero(); model.nbodies()],
             reactions: vec![zero; n],
             holds,
+            excess: vec![[0.0; 2]; n],
             touches: vec![zero.touch; n],
             rows,
         })
@@ -194,11 +203,14 @@ impl Contacts {
     }
 
     /// Sets the rigid contacts' and handholds' reactions from the
-    /// multipliers `lambda` of the last rows built (one per row).
-    pub(crate) fn set_multipliers(&mut self, lambda: &[f64]) {
+    /// multipliers `lambda` of the last rows built (one per row), and the
+    /// rows' `excess` (see [`crate::sim`]'s constrained dynamics: 0 where
+    /// the constraint holds).
+    pub(crate) fn set_multipliers(&mut self, lambda: &[f64], excess: &[f64]) {
         for (k, c) in self.env.contacts.iter().enumerate() {
             if c.law.rigid().is_some() {
                 self.reactions[k].force = Vector3::zeros();
+                self.excess[k] = [0.0; 2];
             }
         }
         for h in self.holds.iter_mut() {
@@ -207,7 +219,14 @@ impl Contacts {
         let rows = &self.rows;
         for (r, &l) in lambda.iter().enumerate().take(rows.m) {
             match rows.kind[r] {
-                RowKind::Normal(k) | RowKind::Tangent(k, _) => self.reactions[k].force += rows.force[r] * l,
+                RowKind::Normal(k) => {
+                    self.reactions[k].force += rows.force[r] * l;
+                    self.excess[k][0] = excess[r];
+                }
+                RowKind::Tangent(k, _) => {
+                    self.reactions[k].force += rows.force[r] * l;
+                    self.excess[k][1] = self.excess[k][1].hypot(excess[r]);
+                }
                 RowKind::Hold(h, j) if j < 3 => self.holds[h].force += rows.force[r] * l,
                 RowKind::Hold(h, _) => self.holds[h].moment += rows.force[r] * l,
             }
@@ -333,14 +352,15 @@ impl Contacts {
     /// The event functions at `(q, v)` into `g`, two per contact. Each is
     /// positive while the contact keeps its status and falls through zero
     /// when it changes: open — `ε_d − δ` (touchdown at depth `ε_d`; a
-    /// rigid contact not approaching faster than `ε_v` reads
-    /// `ε_d − min(δ, 0)`, since it leaves a rebound or a lift-off from its
-    /// touchdown depth);
+    /// rigid contact not approaching faster than [`RIGID_SPEED_MARGIN`]
+    /// reads `ε_d − min(δ, 0)`, since it leaves a rebound or a lift-off
+    /// from its touchdown depth);
     /// closed — `δ + ε_d` (compliant: lift-off at separation `ε_d`) or
-    /// `λ_n + ε_f` (rigid: lift-off when the normal force `λ_n` of the
-    /// last constraint solve vanishes); sticking — `μ f_n − ‖f_t‖`
-    /// (slips); slipping — `v_t · u₀ + ε_v` (stops along its first
-    /// direction). The margins `ε_d` = [`DEPTH_MARGIN`], `ε_f` =
+    /// `λ_n − s_n + ε_f` (rigid: lift-off when the normal force `λ_n` of
+    /// the last constraint solve vanishes and the contact pulls away, its
+    /// excess `s_n`); sticking — `μ f_n − ‖f_t‖` (minus a rigid contact's
+    /// sliding excess: slips); slipping — `v_t · u₀ + ε_v` (stops along its first
+    /// direction; `ε_v` is [`RIGID_SPEED_MARGIN`] for rigid contacts). The margins `ε_d` = [`DEPTH_MARGIN`], `ε_f` =
     /// [`FORCE_MARGIN`] and `ε_v` = [`SPEED_MARGIN`] keep a function that
     /// was just crossed from reading zero at the restart. (The rigid
     /// contacts' forces must be current: the constrained dynamics sets
@@ -370,18 +390,20 @@ impl Contacts {
         let g0 = match (status.is_closed(), c.law.rigid()) {
             // a rigid contact that rebounded leaves from its touchdown
             // depth: while it separates only a depth beyond it counts
-            (false, Some(_)) if vel.dot(&t.normal) >= -SPEED_MARGIN => DEPTH_MARGIN - t.depth.min(0.0),
+            (false, Some(_)) if vel.dot(&t.normal) >= -RIGID_SPEED_MARGIN => DEPTH_MARGIN - t.depth.min(0.0),
             (false, _) => DEPTH_MARGIN - t.depth,
             (true, None) => t.depth + DEPTH_MARGIN,
-            (true, Some(_)) => force(status).dot(&t.normal) + FORCE_MARGIN,
+            (true, Some(_)) => force(status).dot(&t.normal) - self.excess[k][0] + FORCE_MARGIN,
         };
         let g1 = match status {
             s @ ContactStatus::Stick { .. } => {
                 let f = force(s);
                 let fnorm = f.dot(&t.normal);
-                c.law.friction() * fnorm - (f - t.normal * fnorm).norm()
+                c.law.friction() * fnorm - (f - t.normal * fnorm).norm() - self.excess[k][1]
             }
-            ContactStatus::Slip { direction } => vel.dot(direction) + SPEED_MARGIN,
+            ContactStatus::Slip { direction } => {
+                vel.dot(direction) + if c.law.rigid().is_some() { RIGID_SPEED_MARGIN } else { SPEED_MARGIN }
+            }
             ContactStatus::Open => 1.0,
         };
         [g0, g1]
@@ -410,7 +432,7 @@ impl Contacts {
         let (t, vel) = self.touch(k);
         let c = &self.env.contacts[k];
         let vt = vel - t.normal * vel.dot(&t.normal);
-        let slow = c.law.compliant().map_or(RIGID_STICK_SPEED, |l| l.stiction_velocity);
+        let slow = c.law.compliant().map_or(RIGID_SPEED_MARGIN, |l| l.stiction_velocity);
         if vt.norm() <= slow || vt.norm() == 0.0 {
             self.stick_at(k, &t, Vector3::zeros())
         } else {
@@ -540,13 +562,27 @@ impl Contacts {
         changes
     }
 
+    /// Sticks every slipping rigid contact slower than
+    /// [`RIGID_SPEED_MARGIN`] (kinematics current).
+    pub(crate) fn stick_stopped(&mut self) {
+        for k in 0..self.env.contacts.len() {
+            if self.env.contacts[k].law.rigid().is_none() || !matches!(self.status[k], ContactStatus::Slip { .. }) {
+                continue;
+            }
+            let (t, vel) = self.touch(k);
+            if (vel - t.normal * vel.dot(&t.normal)).norm() <= RIGID_SPEED_MARGIN {
+                self.status[k] = self.stick_at(k, &t, Vector3::zeros());
+            }
+        }
+    }
+
     /// Sets rigid contact `k`'s status after an impact: open, or closed
     /// and sticking (tangential velocity `vt`, world, below
-    /// [`RIGID_STICK_SPEED`]) or slipping along `vt`. Kinematics current.
+    /// [`RIGID_SPEED_MARGIN`]) or slipping along `vt`. Kinematics current.
     pub(crate) fn close_after_impact(&mut self, k: usize, closed: bool, vt: Vector3<f64>) {
         self.status[k] = if !closed {
             ContactStatus::Open
-        } else if vt.norm() <= RIGID_STICK_SPEED {
+        } else if vt.norm() <= RIGID_SPEED_MARGIN {
             let t = self.reactions[k].touch;
             self.stick_at(k, &t, Vector3::zeros())
         } else {

@@ -33,6 +33,13 @@
 //! sites = []                # other sites of the model as point contacts
 //! penetration_bound = 0.05  # m: deeper stops the run
 //! contact = { stiffness = 2.4e5, exponent = 1.5, dissipation = 3.0, friction = 0.8 }   # see contact::law
+//! # or rigid contacts with impacts (reduced formulation; not with segments):
+//! # rigid = { restitution = 0.0, friction = 0.8, capture_velocity = 0.01 }
+//!
+//! [[environment.handhold]]  # a hand closed on a bar where the site is at the start
+//! site = "palm_r"
+//! grip = "revolute"         # or "spherical"
+//! axis = [0.0, 1.0, 0.0]    # the bar's axis, world (revolute grips)
 //!
 //! [simulation]
 //! duration = 1.0            # s
@@ -52,7 +59,7 @@
 
 use crate::Model;
 use crate::algorithms::{JointLimits, LimitLaw};
-use crate::contact::{CompliantLaw, Contacts, Environment};
+use crate::contact::{CompliantLaw, ContactLaw, Contacts, Environment, Grip, RigidLaw};
 use crate::human::{HumanOptions, Sex, human};
 use crate::io::ImportError;
 use crate::io::load::load_model;
@@ -190,8 +197,28 @@ pub struct EnvironmentSpec {
     pub sites: Vec<String>,
     /// The deepest penetration allowed, m.
     pub penetration_bound: f64,
-    /// The contact law.
-    pub contact: CompliantLaw,
+    /// The compliant contact law (the default).
+    pub contact: Option<CompliantLaw>,
+    /// The rigid contact law instead (impacts, unilateral constraints).
+    pub rigid: Option<RigidLaw>,
+    /// Handholds: sites gripping a fixed bar.
+    pub handhold: Vec<HandholdSpec>,
+}
+
+/// `[[environment.handhold]]`: a site of the model held where it is at the
+/// start.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HandholdSpec {
+    /// The holding site (`palm_r` ...).
+    pub site: String,
+    /// `spherical` (default) or `revolute`.
+    #[serde(default)]
+    pub grip: Option<String>,
+    /// A revolute grip's bar axis, world (default +y).
+    pub axis: Option<[f64; 3]>,
+    /// Its name in the outputs (default `bar_<site>`).
+    pub name: Option<String>,
 }
 
 impl Default for EnvironmentSpec {
@@ -203,16 +230,31 @@ impl Default for EnvironmentSpec {
             segments: false,
             sites: vec![],
             penetration_bound: Environment::default().penetration_bound,
-            contact: CompliantLaw::default(),
+            contact: None,
+            rigid: None,
+            handhold: vec![],
         }
     }
 }
 
-/// The environment a spec describes, on `model`.
-fn environment(model: &Model, e: &EnvironmentSpec) -> Result<Contacts, SpecError> {
-    let law = e.contact;
+/// The environment a spec describes, on `model` at the start `q0`.
+fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contacts, SpecError> {
+    let law: ContactLaw = match (e.contact, e.rigid) {
+        (Some(_), Some(_)) => {
+            return Err(bad("environment.rigid", "give either contact (compliant) or rigid, not both"));
+        }
+        (_, Some(r)) => r.into(),
+        (c, None) => c.unwrap_or_default().into(),
+    };
     if let Err((field, value)) = law.check() {
-        return Err(bad(&format!("environment.contact.{field}"), format!("{value} is out of range")));
+        let table = if law.rigid().is_some() { "rigid" } else { "contact" };
+        return Err(bad(&format!("environment.{table}.{field}"), format!("{value} is out of range")));
+    }
+    if law.rigid().is_some() && e.segments {
+        return Err(bad(
+            "environment.segments",
+            "segment ellipsoids touch through the compliant law only (leave out rigid, or set segments = false)",
+        ));
     }
     let n = Vector3::from(e.ground_normal);
     if !(n.iter().all(|x| x.is_finite()) && n.norm() > 0.0) {
@@ -232,6 +274,34 @@ fn environment(model: &Model, e: &EnvironmentSpec) -> Result<Contacts, SpecError
     env.add_site_contacts(model, &sites, ground, law, None).map_err(|err| bad("environment.sites", err.to_string()))?;
     if e.segments {
         env.add_shape_contacts(model, ground, law, &[]);
+    }
+    for (k, h) in e.handhold.iter().enumerate() {
+        let key = |f: &str| format!("environment.handhold[{k}].{f}");
+        let frame = model
+            .frame_index(&h.site)
+            .map(|i| &model.frames()[i])
+            .ok_or_else(|| bad(&key("site"), format!("\"{}\" is not a site of the model", h.site)))?;
+        let grip = match h.grip.as_deref().unwrap_or("spherical") {
+            "spherical" => Grip::Spherical,
+            "revolute" => {
+                let axis = Vector3::from(h.axis.unwrap_or([0.0, 1.0, 0.0]));
+                match axis.try_normalize(0.0).filter(|a| a.iter().all(|x| x.is_finite())) {
+                    Some(axis) => Grip::Revolute { axis },
+                    None => return Err(bad(&key("axis"), format!("{:?}, expected a non-zero vector", h.axis))),
+                }
+            }
+            other => return Err(bad(&key("grip"), format!("\"{other}\", expected \"spherical\" or \"revolute\""))),
+        };
+        if h.axis.is_some() && grip == Grip::Spherical {
+            return Err(bad(&key("axis"), "an axis is for revolute grips (set grip = \"revolute\")"));
+        }
+        let mut data = model.data();
+        crate::algorithms::forward_kinematics(model, &mut data, q0)
+            .map_err(|err| bad(&key("site"), err.to_string()))?;
+        let anchor = data.placement(frame.body).act_point(&frame.placement.trans);
+        let name = h.name.clone().unwrap_or_else(|| format!("bar_{}", h.site));
+        env.add_handhold(model, q0, name, frame.body, anchor, grip)
+            .map_err(|err| bad(&key("site"), err.to_string()))?;
     }
     Contacts::new(model, env).map_err(|err| bad("environment", err.to_string()))
 }
@@ -394,7 +464,15 @@ impl Scenario {
             forces.actuation = Actuation::hold_pose(&model, q0.clone(), h.stiffness, h.damping);
         }
         if let Some(e) = &spec.environment {
-            forces.contacts = Some(environment(&model, e)?);
+            let contacts = environment(&model, e, &q0)?;
+            if contacts.has_constraints() && settings.formulation == Formulation::Body {
+                return Err(bad(
+                    "simulation.formulation",
+                    "rigid contacts and handholds are simulated in reduced coordinates: set formulation = \"reduced\"",
+                )
+                .into());
+            }
+            forces.contacts = Some(contacts);
         }
         for (key, name) in [("output.trajectory", &spec.output.trajectory), ("output.stats", &spec.output.stats)] {
             if name.is_empty() || Path::new(name).components().count() != 1 {
@@ -450,17 +528,29 @@ fn position(text: &str, offset: usize) -> (u32, u32) {
 /// is not written out: the first line in the section's table that assigns
 /// the key, inline tables included.
 fn line_of(text: &str, dotted: &str) -> u32 {
-    // `section.key`, or `section.table.key` for a key of an inline table
-    let section = dotted.split_once('.').map(|(s, _)| s).unwrap_or("");
-    let key = dotted.rsplit('.').next().unwrap_or(dotted);
+    // `section.key`, `section.table.key` for a key of an inline table, or
+    // `section.array[k].key` for a key of the k-th `[[section.array]]`
+    let (section, occurrence, key) = match dotted.split_once('[') {
+        Some((head, rest)) => {
+            let (k, field) = rest.split_once("].").unwrap_or((rest, ""));
+            (head, k.parse::<usize>().ok(), field.rsplit('.').next().unwrap_or(field))
+        }
+        None => {
+            (dotted.split_once('.').map(|(s, _)| s).unwrap_or(""), None, dotted.rsplit('.').next().unwrap_or(dotted))
+        }
+    };
     let mut current = "";
+    let mut seen = 0usize;
     for (k, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
         if line.starts_with('[') {
             current = line.trim_matches(|c| c == '[' || c == ']').trim();
+            if current == section {
+                seen += 1;
+            }
             continue;
         }
-        if current != section {
+        if current != section || occurrence.is_some_and(|o| o + 1 != seen) {
             continue;
         }
         let assigns = line.split([',', '{']).any(|part| {

@@ -598,7 +598,7 @@ impl<'m> BodyCoordinates<'m> {
     /// would never signal its crossing.
     pub(crate) fn handle_event(&mut self, hit: &crate::integrate::EventHit, x: &mut [f64], u: &mut [f64]) -> Handled {
         let n = self.nbodies();
-        let mut handled = Handled { limit: false, reparameterizations: 0, contacts: vec![], impact: None };
+        let mut handled = Handled { limit: false, reparameterizations: 0, contacts: vec![], impacts: vec![] };
         if hit.index >= n {
             if self.kinematics(x, u).is_ok() {
                 self.reduced();

@@ -18,6 +18,7 @@
 use crate::Data;
 use crate::algorithms::crba;
 use crate::contact::constraint::Rows;
+use crate::contact::lcp::Block;
 use crate::integrate::SystemError;
 use crate::integrate::lu::DenseLu;
 use crate::model::Model;
@@ -40,7 +41,21 @@ pub(crate) struct Constrained {
     lus: Vec<Option<DenseLu>>,
     /// The multipliers (max rows).
     pub(crate) lambda: Vec<f64>,
+    /// Per row, the constraint's acceleration left by the contact forces
+    /// over its `W` diagonal (N: how hard a separating or sliding contact
+    /// pulls away; 0 where the constraint holds).
+    pub(crate) excess: Vec<f64>,
     col: Vec<f64>,
+    /// Work space: the free constraint accelerations and the rows'
+    /// accelerations, the blocks and which are active, the active rows.
+    free: Vec<f64>,
+    u: Vec<f64>,
+    rhs: Vec<f64>,
+    blocks: Vec<Block>,
+    active: Vec<bool>,
+    idx: Vec<usize>,
+    /// Factors of `W` restricted to the active rows, by their count.
+    sub: Vec<Option<DenseLu>>,
 }
 
 impl Constrained {
@@ -54,7 +69,15 @@ impl Constrained {
             w: DMatrix::zeros(max_rows, max_rows),
             lus: (0..=max_rows).map(|_| None).collect(),
             lambda: vec![0.0; max_rows],
+            excess: vec![0.0; max_rows],
             col: vec![0.0; nv],
+            free: vec![0.0; max_rows],
+            u: vec![0.0; max_rows],
+            rhs: vec![0.0; max_rows],
+            blocks: Vec::with_capacity(max_rows),
+            active: vec![false; max_rows],
+            idx: Vec::with_capacity(max_rows),
+            sub: (0..=max_rows).map(|_| None).collect(),
         }
     }
 
@@ -127,14 +150,114 @@ impl Constrained {
     }
 
     /// The constrained accelerations: `a` holds `a₀` on entry and
-    /// `a₀ + H⁻¹ Bᵀ λ` on return, `λ` in [`Self::lambda`].
+    /// `a₀ + H⁻¹ Bᵀ λ` on return, `λ` in [`Self::lambda`] and the rows'
+    /// excess in [`Self::excess`].
+    ///
+    /// The contacts' normal forces are unilateral: an active-set solve of
+    /// the complementarity `0 ≤ λ_n ⊥ a_n ≥ 0` over the closed set. All
+    /// contacts start active (the equalities, exact); a contact whose
+    /// force would pull is made inactive (no forces, its rows free), one
+    /// left inactive whose constraint would be violated active again,
+    /// until neither happens. A redundant contact (one of four points of a
+    /// flat foot) made inactive keeps `a_n = 0` through the others: it
+    /// stays closed; a separating one shows its excess `a_n / W_nn > 0`,
+    /// which its lift-off event reads. Friction beyond the cone is left to
+    /// the stick-to-slip event.
     pub(crate) fn accelerate(&mut self, rows: &Rows, a: &mut [f64]) {
         let m = rows.m;
         for i in 0..m {
             let ja: f64 = (0..a.len()).map(|k| rows.j[(i, k)] * a[k]).sum();
-            self.lambda[i] = -(rows.bias[i] + ja);
+            self.free[i] = rows.bias[i] + ja;
         }
-        self.apply(m, 1.0, a);
+        rows.blocks(&mut self.blocks);
+        let nb = self.blocks.len();
+        self.active[..nb].fill(true);
+        let scale_u = self.free[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
+        for _ in 0..=2 * nb {
+            self.solve_active(m);
+            let scale_l = self.lambda[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
+            // the most pulling active contact, else the most violated
+            // inactive one
+            let mut worst: Option<(usize, f64)> = None;
+            for (bi, b) in self.blocks.iter().enumerate() {
+                if let (Some(n), true) = (b.normal(), self.active[bi]) {
+                    let l = self.lambda[n];
+                    if l < -1e-12 * scale_l && worst.is_none_or(|(_, w)| l < w) {
+                        worst = Some((bi, l));
+                    }
+                }
+            }
+            if worst.is_none() {
+                for (bi, b) in self.blocks.iter().enumerate() {
+                    if let (Some(n), false) = (b.normal(), self.active[bi]) {
+                        let u = self.u[n];
+                        if u < -1e-12 * scale_u && worst.is_none_or(|(_, w)| u < w) {
+                            worst = Some((bi, u));
+                        }
+                    }
+                }
+            }
+            match worst {
+                Some((bi, _)) => self.active[bi] = !self.active[bi],
+                None => break,
+            }
+        }
+        for i in 0..m {
+            self.excess[i] = 0.0;
+        }
+        for (bi, b) in self.blocks.iter().enumerate() {
+            if !self.active[bi] {
+                let rows_of = match *b {
+                    Block::Contact { normal, .. } => normal..normal + 3,
+                    Block::Normal { row } | Block::Bilateral { row } => row..row + 1,
+                };
+                for r in rows_of {
+                    self.excess[r] = self.u[r] / self.w[(r, r)];
+                }
+            }
+        }
+        for (k, o) in a.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for r in 0..m {
+                s += self.y[(k, r)] * self.lambda[r];
+            }
+            *o += s;
+        }
+    }
+
+    /// The equalities of the active blocks' rows: `λ` on them from the
+    /// regularised `W` restricted to them, 0 elsewhere; `u = free + W λ`.
+    fn solve_active(&mut self, m: usize) {
+        self.idx.clear();
+        for (bi, b) in self.blocks.iter().enumerate() {
+            if self.active[bi] {
+                match *b {
+                    Block::Contact { normal, .. } => self.idx.extend(normal..normal + 3),
+                    Block::Normal { row } | Block::Bilateral { row } => self.idx.push(row),
+                }
+            }
+        }
+        let k = self.idx.len();
+        self.lambda[..m].fill(0.0);
+        if k > 0 {
+            let lu = self.sub[k].get_or_insert_with(|| DenseLu::new(k));
+            let diag = self.idx.iter().fold(0.0f64, |d, &r| d.max(self.w[(r, r)].abs()));
+            for (p, &rp) in self.idx.iter().enumerate() {
+                for (q, &rq) in self.idx.iter().enumerate() {
+                    lu.a[(p, q)] = self.w[(rp, rq)] + if p == q { REGULARISATION * diag } else { 0.0 };
+                }
+                self.rhs[p] = -self.free[rp];
+            }
+            if lu.factor() {
+                lu.solve(&mut self.rhs[..k]);
+                for (p, &r) in self.idx.iter().enumerate() {
+                    self.lambda[r] = self.rhs[p];
+                }
+            }
+        }
+        for i in 0..m {
+            self.u[i] = self.free[i] + (0..m).map(|j| self.w[(i, j)] * self.lambda[j]).sum::<f64>();
+        }
     }
 
     /// The mass-weighted correction that zeroes the rows' values `rhs`

@@ -12,7 +12,8 @@ use super::run::{Handled, Impact, ImpulseAt};
 use crate::Data;
 use crate::algorithms::aba;
 use crate::contact::constraint::{RowKind, RowSet};
-use crate::contact::impact::{self, Block};
+use crate::contact::impact::{self, Bounce};
+use crate::contact::lcp::Block;
 use crate::contact::{ContactStatus, StatusChange};
 use crate::integrate::{MechanicalSystem, SystemError};
 use crate::model::Model;
@@ -97,8 +98,16 @@ impl<'m> ReducedSystem<'m> {
 
     /// Settles the contacts' statuses at `(t, q, v)`: applies every
     /// transition whose event function is not positive, solving the
-    /// constraints again after each rigid one. Returns the changes.
-    fn settle(&mut self, t: f64, q: &[f64], v: &[f64]) -> Result<Vec<StatusChange>, SystemError> {
+    /// constraints again after each rigid one; a rigid contact that closes
+    /// is an impact (`v` may jump), pushed on `impacts`. Returns the
+    /// changes.
+    fn settle(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &mut [f64],
+        impacts: &mut Vec<Impact>,
+    ) -> Result<Vec<StatusChange>, SystemError> {
         let mut changes = vec![];
         let n = self.forces.contacts.as_ref().map_or(0, |c| c.status().len());
         for _ in 0..4 * n + 4 {
@@ -109,13 +118,18 @@ impl<'m> ReducedSystem<'m> {
             if step.is_empty() {
                 return Ok(changes);
             }
+            self.after_changes(t, q, v, &step, impacts)?;
             changes.extend(step);
         }
         let names: Vec<String> = changes
             .iter()
             .rev()
-            .take(4)
-            .filter_map(|ch| self.forces.contacts.as_ref().map(|c| c.environment().contacts[ch.contact].name.clone()))
+            .take(6)
+            .filter_map(|ch| {
+                self.forces.contacts.as_ref().map(|c| {
+                    format!("{} ({} to {})", c.environment().contacts[ch.contact].name, ch.from.name(), ch.to.name())
+                })
+            })
             .collect();
         Err(SystemError::Stop(format!(
             "the contact set cannot be resolved at t = {t} s: contacts {} keep changing status",
@@ -163,26 +177,34 @@ impl<'m> ReducedSystem<'m> {
             let _ = model.integrate_into(&self.q_work, dq, 1.0, q);
             changed = true;
         }
-        if changed {
-            contacts.build_rows(model, q, v, RowSet::Projection);
-        }
+        let tolerance = self.projection_tolerance;
+        Ok(self.project_velocities(q, v, tolerance)? || changed)
+    }
+
+    /// Projects `v` onto the closed chains' velocity constraints at `q`
+    /// (mass-weighted: kinetic energy only lost) when a row's rate exceeds
+    /// `tolerance` times the largest speed; returns whether `v` changed.
+    fn project_velocities(&mut self, q: &[f64], v: &mut [f64], tolerance: f64) -> Result<bool, SystemError> {
+        let model = self.model;
+        self.shift(q);
+        let (Some(cs), Some(contacts)) = (self.constrained.as_mut(), self.forces.contacts.as_mut()) else {
+            return Ok(false);
+        };
+        contacts.build_rows(model, q, v, RowSet::Projection);
         let rows = contacts.rows();
-        let rate = |i: usize| (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum::<f64>();
-        let scale = v.iter().fold(1.0f64, |s, x| s.max(x.abs()));
         let m = rows.m;
+        let scale = v.iter().fold(1.0f64, |s, x| s.max(x.abs()));
         for i in 0..m {
-            self.u_work[i] = rate(i);
+            self.u_work[i] = (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum::<f64>();
         }
-        if self.u_work[..m].iter().any(|u| u.abs() > self.projection_tolerance * scale) {
-            if !factored {
-                cs.factor_mass(model, &self.q_origin)?;
-            }
-            cs.delassus(rows)?;
-            let u = &self.u_work;
-            cs.correct(m, |i| u[i], v);
-            changed = true;
+        if !self.u_work[..m].iter().any(|u| u.abs() > tolerance * scale) {
+            return Ok(false);
         }
-        Ok(changed)
+        cs.factor_mass(model, &self.q_origin)?;
+        cs.delassus(rows)?;
+        let u = &self.u_work;
+        cs.correct(m, |i| u[i], v);
+        Ok(true)
     }
 
     /// The impact when rigid contacts close at `(t, q, v)`: the closed
@@ -212,23 +234,26 @@ impl<'m> ReducedSystem<'m> {
         cs.delassus(rows)?;
         let u_minus: Vec<f64> = (0..m).map(|i| (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum()).collect();
         let env = contacts.environment();
-        let blocks: Vec<Block> = (0..m)
-            .filter_map(|r| match rows.kind[r] {
-                RowKind::Normal(k) => env.contacts[k].law.rigid().map(|l| Block::Contact {
-                    normal: r,
-                    restitution: l.restitution,
-                    friction: l.friction,
-                    capture: l.capture_velocity,
-                }),
-                RowKind::Hold(..) => Some(Block::Bilateral { row: r }),
-                RowKind::Tangent(..) => None,
+        let mut blocks = vec![];
+        rows.blocks(&mut blocks);
+        let bounce: Vec<Bounce> = blocks
+            .iter()
+            .map(|b| match (*b, b.normal().map(|r| rows.kind[r])) {
+                (_, Some(RowKind::Normal(k))) => {
+                    env.contacts[k].law.rigid().map_or(Bounce { restitution: 0.0, capture: 0.0 }, |l| Bounce {
+                        restitution: l.restitution,
+                        capture: l.capture_velocity,
+                    })
+                }
+                _ => Bounce { restitution: 0.0, capture: 0.0 },
             })
             .collect();
-        let sol = impact::solve(cs.w(), m, &u_minus, &blocks);
+        let sol = impact::solve(cs.w(), m, &u_minus, &blocks, &bounce);
         let mut parts: Vec<ImpulseAt> = vec![];
         let mut after: Vec<(usize, bool, nalgebra::Vector3<f64>)> = vec![];
         for (b, closed) in blocks.iter().zip(&sol.closed) {
             match *b {
+                Block::Normal { .. } => {}
                 Block::Contact { normal: r, .. } => {
                     let RowKind::Normal(k) = rows.kind[r] else { continue };
                     let impulse = (r..r + 3).map(|i| rows.force[i] * sol.lambda[i]).sum();
@@ -290,22 +315,14 @@ impl<'m> ReducedSystem<'m> {
     ) -> Result<Handled, SystemError> {
         if self.constrained.is_none() {
             let e = self.forces.event(self.model, index, direction, q, v);
-            return Ok(Handled { limit: e.limit, reparameterizations: 0, contacts: e.contacts, impact: None });
+            return Ok(Handled { limit: e.limit, reparameterizations: 0, contacts: e.contacts, impacts: vec![] });
         }
         self.solve_reactions(t, q, v)?;
         let before: Vec<ContactStatus> = self.forces.contacts.as_ref().map_or(vec![], |c| c.status().to_vec());
         let e = self.forces.event(self.model, index, direction, q, v);
-        let touchdown = e.contacts.iter().any(|ch| {
-            !ch.from.is_closed()
-                && ch.to.is_closed()
-                && self
-                    .forces
-                    .contacts
-                    .as_ref()
-                    .is_some_and(|c| c.environment().contacts[ch.contact].law.rigid().is_some())
-        });
-        let impact = if touchdown { self.impact(t, q, v)? } else { None };
-        self.settle(t, q, v)?;
+        let mut impacts = vec![];
+        self.after_changes(t, q, v, &e.contacts, &mut impacts)?;
+        self.settle(t, q, v, &mut impacts)?;
         let after = self.forces.contacts.as_ref().map_or(vec![], |c| c.status().to_vec());
         let contacts = before
             .iter()
@@ -314,7 +331,49 @@ impl<'m> ReducedSystem<'m> {
             .filter(|(_, (a, b))| a != b)
             .map(|(contact, (&from, &to))| StatusChange { contact, from, to })
             .collect();
-        Ok(Handled { limit: e.limit, reparameterizations: 0, contacts, impact })
+        Ok(Handled { limit: e.limit, reparameterizations: 0, contacts, impacts })
+    }
+
+    /// What rigid status `changes` entail at `(t, q, v)`: a contact that
+    /// closed is an impact (pushed on `impacts`); one that sticks does so
+    /// from rest — its tangential velocity goes, as the constraint demands,
+    /// and the other slipping contacts this stopped stick too (those that
+    /// cannot hold slip again at the next pass of [`Self::settle`]).
+    fn after_changes(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &mut [f64],
+        changes: &[StatusChange],
+        impacts: &mut Vec<Impact>,
+    ) -> Result<(), SystemError> {
+        if self.rigid_touchdown(changes) {
+            impacts.extend(self.impact(t, q, v)?);
+        } else if self.rigid_change(changes) {
+            self.project_velocities(q, v, 0.0)?;
+            let stopped = changes
+                .iter()
+                .any(|ch| matches!((ch.from, ch.to), (ContactStatus::Slip { .. }, ContactStatus::Stick { .. })));
+            if let (true, Some(c)) = (stopped, self.forces.contacts.as_mut()) {
+                c.refresh(self.model, q, v);
+                c.stick_stopped();
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether a rigid contact changed status among `changes`.
+    fn rigid_change(&self, changes: &[StatusChange]) -> bool {
+        let Some(c) = self.forces.contacts.as_ref() else { return false };
+        changes.iter().any(|ch| c.environment().contacts[ch.contact].law.rigid().is_some())
+    }
+
+    /// Whether a rigid contact closed among `changes`.
+    fn rigid_touchdown(&self, changes: &[StatusChange]) -> bool {
+        let Some(c) = self.forces.contacts.as_ref() else { return false };
+        changes.iter().any(|ch| {
+            !ch.from.is_closed() && ch.to.is_closed() && c.environment().contacts[ch.contact].law.rigid().is_some()
+        })
     }
 
     /// Brings a start state onto the closed chains' constraints and
@@ -322,7 +381,8 @@ impl<'m> ReducedSystem<'m> {
     pub(crate) fn start(&mut self, q: &mut [f64], v: &mut [f64]) -> Result<(), SystemError> {
         if self.constrained.is_some() {
             self.project_constraints(q, v)?;
-            self.settle(0.0, q, v)?;
+            // (a contact closing at the start takes its impact silently)
+            self.settle(0.0, q, v, &mut vec![])?;
         }
         Ok(())
     }
@@ -364,7 +424,7 @@ impl MechanicalSystem for ReducedSystem<'_> {
                 cs.delassus(rows)?;
                 cs.accelerate(rows, a);
             }
-            contacts.set_multipliers(&cs.lambda[..m]);
+            contacts.set_multipliers(&cs.lambda[..m], &cs.excess[..m]);
             if let Some(k) = a.iter().position(|x| !x.is_finite()) {
                 return Err(SystemError::Illegal(format!("constrained acceleration {k} is not finite at t = {t} s")));
             }

@@ -269,8 +269,8 @@ pub struct Handled {
     pub reparameterizations: usize,
     /// The contacts that changed status.
     pub contacts: Vec<StatusChange>,
-    /// The impact, if rigid contacts closed.
-    pub impact: Option<Impact>,
+    /// The impacts, where rigid contacts closed.
+    pub impacts: Vec<Impact>,
 }
 
 /// A system the driver can simulate: it turns its state vector into the
@@ -577,7 +577,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
             if let Some(hit) = event {
                 let handled = sys.event(&hit, &mut y)?;
                 limit_events += handled.limit as u64;
-                impacts.extend(handled.impact);
+                impacts.extend(handled.impacts);
                 reparameterizations += handled.reparameterizations as u64;
                 for c in handled.contacts {
                     contact_events.push(ContactEvent {
