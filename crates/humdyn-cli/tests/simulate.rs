@@ -201,29 +201,29 @@ fn scenario_files_run_and_bad_ones_name_key_and_line() {
     }
 }
 
+/// Runs the human model held in its pose (`hold_pose`), with the
+/// scenario lines `rest` after its `[forces]`, from `initial` (the
+/// `[initial]` lines); returns the output folder and what it printed.
+fn run_held_human(name: &str, initial: &str, rest: &str) -> (std::path::PathBuf, String) {
+    let dir = tmp(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("{name}.toml"));
+    let text = format!(
+        "[body]\nhuman = {{ height = 1.75, mass = 70.0, sex = \"male\" }}\n[initial]\n{initial}\n[forces]\nhold_pose = {{ stiffness = 2e4, damping = 2e3 }}\n{rest}"
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let printed = ok(&["run", s(&file), "-o", s(&out)]);
+    (out, printed)
+}
+
 #[test]
 fn a_scenario_with_ground_contact_writes_reactions_and_the_contact_timeline() {
-    let dir = tmp("drop");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("drop.toml");
-    std::fs::write(
-        &file,
-        r#"
-[body]
-human = { height = 1.75, mass = 70.0, sex = "male" }
-[initial]
-coordinates = { root_z = 1.0 }
-[forces]
-hold_pose = { stiffness = 2e4, damping = 2e3 }
-[environment]
-feet = true
-[simulation]
-duration = 0.3
-"#,
-    )
-    .unwrap();
-    let out = dir.join("out");
-    ok(&["run", s(&file), "-o", s(&out)]);
+    let (out, _) = run_held_human(
+        "drop",
+        "coordinates = { root_z = 1.0 }",
+        "[environment]\nfeet = true\n[simulation]\nduration = 0.3\n",
+    );
     let (header, rows) = read_csv(&out.join("trajectory.csv"));
     for c in ["grf_foot_r_z", "cop_foot_l_x", "free_moment_foot_r", "contact_heel_r", "max_penetration"] {
         assert!(header.iter().any(|h| h == c), "no column `{c}`");
@@ -239,4 +239,37 @@ duration = 0.3
     let stats: Value = serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
     let events = stats["contact_events"].as_array().unwrap();
     assert!(events.iter().any(|e| e["contact"] == "heel_r" && e["from"] == "open" && e["to"] == "stick"), "{events:?}");
+}
+
+#[test]
+fn a_scenario_with_rigid_feet_and_a_handhold_reports_impacts_and_the_grip_force() {
+    // moving down at 1 m/s, the soles 2 cm above rigid ground: the right
+    // palm's grip catches the body, then the feet land (impacts listed in
+    // stats.json with their impulses — the grip's among them — and the
+    // energy they took)
+    let (out, printed) = run_held_human(
+        "grip",
+        "coordinates = { root_z = 0.95 }\nvelocities = { root_vz = -1.0 }",
+        r#"[environment]
+rigid = { restitution = 0.0, friction = 0.8 }
+[[environment.handhold]]
+site = "palm_r"
+name = "bar"
+[simulation]
+duration = 0.2
+rate = 200.0
+"#,
+    );
+    assert!(printed.contains("impacts"), "{printed}");
+    let (header, rows) = read_csv(&out.join("trajectory.csv"));
+    let gz = header.iter().position(|h| h == "grip_bar_z").expect("grip column");
+    assert!(rows[0][gz] > 100.0, "the grip holds the body up: {}", rows[0][gz]);
+    let stats: Value = serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
+    let impacts = stats["impacts"].as_array().unwrap();
+    assert!(!impacts.is_empty(), "no impact");
+    let first = &impacts[0];
+    assert!(first["energy_lost"].as_f64().unwrap() > 0.0);
+    let names: Vec<&str> = first["contacts"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert!(names.contains(&"bar"), "the grip takes part of the impulse: {names:?}");
+    assert!(stats["max_constraint_drift"].as_f64().unwrap() < 1e-6);
 }

@@ -210,6 +210,18 @@ fn stats_json(model: &Model, s: &Settings, source: &str, out: &Outcome, wall: f6
         "contact_events": out.contact_events.iter().map(|e| json!({
             "t": e.t, "contact": e.contact, "from": e.from.name(), "to": e.to.name()
         })).collect::<Vec<_>>(),
+        "impacts": out.impacts.iter().map(|i| json!({
+            "t": i.t,
+            "impulse": [i.impulse.x, i.impulse.y, i.impulse.z],
+            "energy_lost": i.energy_lost,
+            "blended": i.blended,
+            "contacts": i.contacts.iter().map(|c| json!({
+                "name": c.name,
+                "point": [c.point.x, c.point.y, c.point.z],
+                "impulse": [c.impulse.x, c.impulse.y, c.impulse.z],
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "energy_lost_in_impacts": out.impacts.iter().map(|i| i.energy_lost).sum::<f64>(),
         "projections": st.projections,
         "restarts": st.restarts,
         "h_min": st.h_min_used,
@@ -226,7 +238,7 @@ fn stats_json(model: &Model, s: &Settings, source: &str, out: &Outcome, wall: f6
 /// A few lines for the terminal.
 fn summary(v: &Value) -> String {
     format!(
-        "{} / {} / {}: {} s in {:.3} s ({:.2}× real time)\n  steps {} (rejected {}, convergence failures {}), evaluations {}, factorizations {}, events {} (limits {}, re-parameterisations {}, contact changes {})\n  energy {:.6} J → {:.6} J, constraint drift {:.2e}",
+        "{} / {} / {}: {} s in {:.3} s ({:.2}× real time)\n  steps {} (rejected {}, convergence failures {}), evaluations {}, factorizations {}, events {} (limits {}, re-parameterisations {}, contact changes {}, impacts {} losing {:.4} J)\n  energy {:.6} J → {:.6} J, constraint drift {:.2e}",
         v["model"].as_str().unwrap_or(""),
         v["formulation"].as_str().unwrap_or(""),
         v["integrator"].as_str().unwrap_or(""),
@@ -242,6 +254,8 @@ fn summary(v: &Value) -> String {
         v["limit_events"],
         v["reparameterizations"],
         v["contact_events"].as_array().map_or(0, Vec::len),
+        v["impacts"].as_array().map_or(0, Vec::len),
+        v["energy_lost_in_impacts"].as_f64().unwrap_or(0.0),
         v["initial_energy"].as_f64().unwrap_or(f64::NAN),
         v["final_energy"].as_f64().unwrap_or(f64::NAN),
         v["max_constraint_drift"].as_f64().unwrap_or(f64::NAN),

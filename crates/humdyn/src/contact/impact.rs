@@ -61,7 +61,7 @@ pub(crate) fn solve(w: &DMatrix<f64>, m: usize, u_minus: &[f64], blocks: &[Block
     let mut lambda = vec![0.0; m];
     let mut u = vec![0.0; m];
     loop {
-        lcp::solve(w, m, u_minus, blocks, &target, &mut lambda, &mut u);
+        lcp::solve(w, m, u_minus, blocks, &target, &mut lambda, &mut u, lcp::MAX_SWEEPS);
         // captured: leaving slower than the capture velocity
         let mut again = false;
         for ((b, e), t) in blocks.iter().zip(bounce).zip(target.iter_mut()) {
@@ -83,7 +83,7 @@ pub(crate) fn solve(w: &DMatrix<f64>, m: usize, u_minus: &[f64], blocks: &[Block
     if energy_change > 0.0 {
         let plastic = vec![0.0; blocks.len()];
         let (mut l0, mut u0) = (vec![0.0; m], vec![0.0; m]);
-        lcp::solve(w, m, u_minus, blocks, &plastic, &mut l0, &mut u0);
+        lcp::solve(w, m, u_minus, blocks, &plastic, &mut l0, &mut u0, lcp::MAX_SWEEPS);
         // ΔT(s) = a s² + b s + c along Λ(s) = Λ₀ + s (Λ_e − Λ₀)
         let d: Vec<f64> = (0..m).map(|r| lambda[r] - l0[r]).collect();
         let wd: Vec<f64> = (0..m).map(|i| (0..m).map(|j| w[(i, j)] * d[j]).sum()).collect();

@@ -55,8 +55,8 @@ impl Block {
     }
 }
 
-/// Largest number of sweeps.
-const MAX_SWEEPS: usize = 100_000;
+/// Largest number of sweeps of an impact's solve.
+pub(crate) const MAX_SWEEPS: usize = 100_000;
 
 /// Largest change of a row's value in a sweep, relative to the largest
 /// free value, at which the sweeps stop.
@@ -64,7 +64,9 @@ pub(crate) const TOLERANCE: f64 = 1e-14;
 
 /// Solves the problem over the first `m` rows: `lambda` (in: the guess,
 /// out: the solution) and `u = u₀ + W λ`; `target` per block (the lowest
-/// normal value, 0 for contact forces). Returns the sweeps taken.
+/// normal value, 0 for contact forces), at most `max_sweeps` sweeps.
+/// Returns the sweeps taken.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     w: &DMatrix<f64>,
     m: usize,
@@ -73,6 +75,7 @@ pub(crate) fn solve(
     target: &[f64],
     lambda: &mut [f64],
     u: &mut [f64],
+    max_sweeps: usize,
 ) -> usize {
     let update = |u: &mut [f64], r: usize, delta: f64| {
         if delta != 0.0 {
@@ -85,7 +88,7 @@ pub(crate) fn solve(
         *ui = u0[i] + (0..m).map(|j| w[(i, j)] * lambda[j]).sum::<f64>();
     }
     let scale = u0[..m].iter().chain(target).fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
-    for sweep in 1..=MAX_SWEEPS {
+    for sweep in 1..=max_sweeps {
         let mut change: f64 = 0.0;
         for (b, &tgt) in blocks.iter().zip(target) {
             match *b {
@@ -137,7 +140,7 @@ pub(crate) fn solve(
             return sweep;
         }
     }
-    MAX_SWEEPS
+    max_sweeps
 }
 
 #[cfg(test)]
@@ -151,12 +154,12 @@ mod tests {
         let w = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0]);
         let blocks = [Block::Normal { row: 0 }, Block::Normal { row: 1 }];
         let (mut l, mut u) = ([0.0, 0.0], [0.0, 0.0]);
-        solve(&w, 2, &[-9.81, -9.81], &blocks, &[0.0, 0.0], &mut l, &mut u);
+        solve(&w, 2, &[-9.81, -9.81], &blocks, &[0.0, 0.0], &mut l, &mut u, MAX_SWEEPS);
         assert!(l.iter().all(|x| *x >= 0.0) && (l[0] + l[1] - 9.81).abs() < 1e-12, "{l:?}");
         assert!(u.iter().all(|x| x.abs() < 1e-12));
         // pulled away: both open, no force
         let (mut l, mut u) = ([0.0, 0.0], [0.0, 0.0]);
-        solve(&w, 2, &[1.0, 1.0], &blocks, &[0.0, 0.0], &mut l, &mut u);
+        solve(&w, 2, &[1.0, 1.0], &blocks, &[0.0, 0.0], &mut l, &mut u, MAX_SWEEPS);
         assert_eq!(l, [0.0, 0.0]);
     }
 }

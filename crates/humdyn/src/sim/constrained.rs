@@ -18,11 +18,14 @@
 use crate::Data;
 use crate::algorithms::crba;
 use crate::contact::constraint::Rows;
-use crate::contact::lcp::Block;
+use crate::contact::lcp::{self, Block};
 use crate::integrate::SystemError;
 use crate::integrate::lu::DenseLu;
 use crate::model::Model;
 use nalgebra::DMatrix;
+
+/// Sweeps the complementarity fallback may take.
+const FALLBACK_SWEEPS: usize = 20_000;
 
 /// Relative regularisation of the diagonal of `J H⁻¹ Bᵀ`.
 pub(crate) const REGULARISATION: f64 = 1e-12;
@@ -56,6 +59,7 @@ pub(crate) struct Constrained {
     idx: Vec<usize>,
     /// Factors of `W` restricted to the active rows, by their count.
     sub: Vec<Option<DenseLu>>,
+    zeros: Vec<f64>,
 }
 
 impl Constrained {
@@ -78,6 +82,7 @@ impl Constrained {
             active: vec![false; max_rows],
             idx: Vec::with_capacity(max_rows),
             sub: (0..=max_rows).map(|_| None).collect(),
+            zeros: vec![0.0; max_rows],
         }
     }
 
@@ -163,7 +168,12 @@ impl Constrained {
     /// stays closed; a separating one shows its excess `a_n / W_nn > 0`,
     /// which its lift-off event reads. Friction beyond the cone is left to
     /// the stick-to-slip event.
-    pub(crate) fn accelerate(&mut self, rows: &Rows, a: &mut [f64]) {
+    ///
+    /// When the active set cycles (a degenerate set), the forces come from
+    /// the projected Gauss–Seidel solve of [`crate::contact::lcp`];
+    /// returns `Err(row)` (a normal row of a contact whose force keeps
+    /// switching) when that does not converge either.
+    pub(crate) fn accelerate(&mut self, rows: &Rows, a: &mut [f64]) -> Result<(), usize> {
         let m = rows.m;
         for i in 0..m {
             let ja: f64 = (0..a.len()).map(|k| rows.j[(i, k)] * a[k]).sum();
@@ -173,6 +183,8 @@ impl Constrained {
         let nb = self.blocks.len();
         self.active[..nb].fill(true);
         let scale_u = self.free[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
+        let mut settled = false;
+        let mut last = None;
         for _ in 0..=2 * nb {
             self.solve_active(m);
             let scale_l = self.lambda[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
@@ -198,9 +210,35 @@ impl Constrained {
                 }
             }
             match worst {
-                Some((bi, _)) => self.active[bi] = !self.active[bi],
-                None => break,
+                Some((bi, _)) => {
+                    self.active[bi] = !self.active[bi];
+                    last = self.blocks[bi].normal();
+                }
+                None => {
+                    settled = true;
+                    break;
+                }
             }
+        }
+        if !settled {
+            // a degenerate set where the pivoting cycles: the projected
+            // Gauss–Seidel solve of the same problem, from where it is
+            self.lambda[..m].iter_mut().for_each(|l| *l = l.max(0.0));
+            let zeros = &self.zeros[..nb];
+            let sweeps = lcp::solve(
+                &self.w,
+                m,
+                &self.free,
+                &self.blocks,
+                zeros,
+                &mut self.lambda[..m],
+                &mut self.u[..m],
+                FALLBACK_SWEEPS,
+            );
+            if sweeps >= FALLBACK_SWEEPS {
+                return Err(last.unwrap_or(0));
+            }
+            self.active[..nb].fill(false);
         }
         for i in 0..m {
             self.excess[i] = 0.0;
@@ -223,6 +261,7 @@ impl Constrained {
             }
             *o += s;
         }
+        Ok(())
     }
 
     /// The equalities of the active blocks' rows: `λ` on them from the

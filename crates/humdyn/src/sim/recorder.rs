@@ -33,8 +33,10 @@ pub const SPEED: &str = "_speed";
 /// pressure on that surface `cop_<group>_x|y|z` (m, world; NaN while the
 /// group transmits no normal force) and the free moment about the
 /// surface normal `free_moment_<group>` (N·m); per contact its status
-/// `contact_<name>` (0 open, 1 sticking, 2 slipping); and
-/// `max_penetration`, the deepest penetration over all contacts (m).
+/// `contact_<name>` (0 open, 1 sticking, 2 slipping);
+/// `max_penetration`, the deepest penetration over all contacts (m); and
+/// per handhold the force its grip takes, `grip_<name>_x|y|z` (N, world,
+/// on the holding body).
 #[derive(Clone, Debug)]
 pub struct Recording {
     columns: Vec<String>,
@@ -65,6 +67,9 @@ impl Recording {
             }
             columns.extend(env.contacts.iter().map(|c| format!("contact_{}", c.name)));
             columns.push("max_penetration".into());
+            for h in &env.handholds {
+                columns.extend(["x", "y", "z"].map(|a| format!("grip_{}_{a}", h.name)));
+            }
         }
         Recording { columns, values: vec![] }
     }
@@ -225,4 +230,8 @@ fn contact_columns(contacts: &Contacts, group_of: &[Option<usize>], groups: &mut
         c += 1;
     }
     r[c] = deepest;
+    for h in contacts.hold_reactions() {
+        r[c + 1..c + 4].copy_from_slice(h.force.as_slice());
+        c += 3;
+    }
 }

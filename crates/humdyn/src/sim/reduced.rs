@@ -422,7 +422,15 @@ impl MechanicalSystem for ReducedSystem<'_> {
             if m > 0 {
                 cs.factor_mass(self.model, &self.q_origin)?;
                 cs.delassus(rows)?;
-                cs.accelerate(rows, a);
+                if let Err(r) = cs.accelerate(rows, a) {
+                    let name = match rows.kind[r] {
+                        RowKind::Normal(k) | RowKind::Tangent(k, _) => contacts.environment().contacts[k].name.clone(),
+                        RowKind::Hold(h, _) => contacts.environment().handholds[h].name.clone(),
+                    };
+                    return Err(SystemError::Stop(format!(
+                        "the rigid contacts cannot be resolved at t = {t} s: the force of contact `{name}` keeps switching between pulling and letting it penetrate (a degenerate closed set, such as rigid feet on the ground while a hand holds on); give these contacts the compliant law"
+                    )));
+                }
             }
             contacts.set_multipliers(&cs.lambda[..m], &cs.excess[..m]);
             if let Some(k) = a.iter().position(|x| !x.is_finite()) {
