@@ -7,22 +7,29 @@ use common::{all_models, random_state, rng};
 use humdyn::algorithms::{self as alg, ChainReaction, ExternalWrench, Reference};
 use nalgebra::Vector3;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// This thread's allocations (the tests run in parallel threads).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCATIONS.with(|c| c.set(c.get() + 1));
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -30,11 +37,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Runs `f` and returns how many allocations it made.
+/// Runs `f` and returns how many allocations it made on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 #[test]
@@ -88,5 +95,55 @@ fn algorithms_do_not_allocate() {
         assert!(allocations(|| drop(std::hint::black_box(model.neutral()))) > 0);
         let n = allocations(|| run(&mut data));
         assert_eq!(n, 0, "{name}: the algorithms made {n} allocations");
+    }
+}
+
+#[test]
+fn contact_dynamics_do_not_allocate() {
+    // the reduced system's right-hand side, event functions and projection
+    // with compliant feet, and with rigid feet and a handhold (the
+    // constrained dynamics), after a first call that sizes its work space
+    use humdyn::contact::{CompliantLaw, Contacts, Environment, Grip, RigidLaw};
+    use humdyn::human::{HumanOptions, Sex, human};
+    use humdyn::integrate::MechanicalSystem;
+    use humdyn::sim::{JointForces, ReducedSystem};
+    let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
+    let q = model.pose("standing").unwrap().to_vec();
+    let v: Vec<f64> = (0..model.nv()).map(|k| 0.01 * (k as f64).sin()).collect();
+    let environments = |rigid: bool| {
+        let mut env = Environment::new();
+        let ground = env.add_ground(0.0, Vector3::z());
+        if rigid {
+            env.add_human_feet(&model, ground, RigidLaw::default()).unwrap();
+            let palm = model.frame_index("palm_r").unwrap();
+            let f = &model.frames()[palm];
+            let mut d = model.data();
+            alg::forward_kinematics(&model, &mut d, &q).unwrap();
+            let p = d.placement(f.body).act_point(&f.placement.trans);
+            env.add_handhold(&model, &q, "bar", f.body, p, Grip::Spherical).unwrap();
+        } else {
+            env.add_human_feet(&model, ground, CompliantLaw::default()).unwrap();
+        }
+        env
+    };
+    for rigid in [false, true] {
+        let mut forces = JointForces::new(&model);
+        forces.contacts = Some(Contacts::new(&model, environments(rigid)).unwrap());
+        forces.engage(&model, &q, &v);
+        let mut sys = ReducedSystem::new(&model, forces);
+        let mut a = vec![0.0; model.nv()];
+        let mut g = vec![0.0; sys.event_count()];
+        let (mut qp, mut vp) = (q.clone(), v.clone());
+        let mut run = |sys: &mut ReducedSystem| {
+            sys.acceleration(0.0, &q, &v, &mut a).unwrap();
+            sys.events(0.0, &q, &v, &mut g);
+            qp.copy_from_slice(&q);
+            vp.copy_from_slice(&v);
+            sys.project(0.0, &mut qp, &mut vp).unwrap();
+        };
+        run(&mut sys);
+        let n = allocations(|| run(&mut sys));
+        assert_eq!(n, 0, "rigid = {rigid}: {n} allocations");
+        assert!(a.iter().all(|x| x.is_finite()));
     }
 }

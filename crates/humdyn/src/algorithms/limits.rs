@@ -68,6 +68,8 @@ pub struct JointLimits {
     /// Stiffness per limited coordinate (N·m/rad or N/m), in the order of
     /// [`crate::model::Joint::axis_limits`] over the joints.
     pub stiffness: Vec<f64>,
+    /// Number of finite bounds ([`limit_count`] of the model).
+    bounds: usize,
 }
 
 impl JointLimits {
@@ -84,7 +86,13 @@ impl JointLimits {
             let inertia = h.as_ref().map(|d| d[l.dof]).unwrap_or(1.0);
             stiffness.push(inertia * omega2);
         });
-        JointLimits { law, stiffness }
+        JointLimits { law, stiffness, bounds: limit_count(model) }
+    }
+
+    /// Number of finite bounds of the model (one event function each),
+    /// counted once.
+    pub fn bounds(&self) -> usize {
+        self.bounds
     }
 
     /// Adds the forces of the engaged bounds at `(q, v)` into `tau` (nv)

@@ -647,7 +647,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// Number of event functions.
     fn event_count(&self) -> usize {
-        self.nbodies() + self.forces.event_count(self.model)
+        self.nbodies() + self.forces.event_count()
     }
 
     /// The mass-matrix block of body slot `b` in the coordinates `(r, p)`:

@@ -8,7 +8,7 @@
 
 use super::actuation::Actuation;
 use crate::algorithms::{
-    JointLimits, LimitLaw, engaged_bounds, limit_count, limit_distances, passive_forces, spring_potential_energy,
+    JointLimits, LimitLaw, engaged_bounds, limit_distances, passive_forces, spring_potential_energy,
 };
 use crate::contact::{Contacts, StatusChange};
 use crate::integrate::SystemError;
@@ -98,8 +98,8 @@ impl JointForces {
 
     /// Number of joint-limit event functions (they come first in
     /// [`Self::events`]).
-    fn limit_events(&self, model: &Model) -> usize {
-        if self.limits.is_some() { limit_count(model) } else { 0 }
+    fn limit_events(&self) -> usize {
+        self.limits.as_ref().map_or(0, JointLimits::bounds)
     }
 
     /// Handles the root of event `index` (in the order of
@@ -107,7 +107,7 @@ impl JointForces {
     /// crossed going out (`direction < 0`) is engaged, coming back
     /// released; a contact changes status (see [`Contacts::handle_event`]).
     pub fn event(&mut self, model: &Model, index: usize, direction: i8, q: &[f64], v: &[f64]) -> ForceEvent {
-        let nl = self.limit_events(model);
+        let nl = self.limit_events();
         if index < nl {
             if let Some(e) = self.engaged.get_mut(index) {
                 *e = direction < 0;
@@ -123,14 +123,14 @@ impl JointForces {
 
     /// Number of event functions: one per finite joint bound when limits
     /// are enforced, then the contacts'.
-    pub fn event_count(&self, model: &Model) -> usize {
-        self.limit_events(model) + self.contacts.as_ref().map_or(0, Contacts::event_count)
+    pub fn event_count(&self) -> usize {
+        self.limit_events() + self.contacts.as_ref().map_or(0, Contacts::event_count)
     }
 
     /// The event functions: distances to the joint bounds (positive
     /// inside), then the contacts' ([`Contacts::events`]).
     pub fn events(&mut self, model: &Model, q: &[f64], v: &[f64], g: &mut [f64]) {
-        let nl = self.limit_events(model);
+        let nl = self.limit_events();
         if nl > 0 && !g.is_empty() {
             limit_distances(model, q, &mut g[..nl]);
         }

@@ -456,7 +456,7 @@ impl MechanicalSystem for ReducedSystem<'_> {
     }
 
     fn event_count(&self) -> usize {
-        self.forces.event_count(self.model)
+        self.forces.event_count()
     }
 
     fn events(&mut self, t: f64, q: &[f64], v: &[f64], g: &mut [f64]) {
