@@ -160,10 +160,10 @@ impl Constrained {
     ///
     /// The contacts' normal forces are unilateral: an active-set solve of
     /// the complementarity `0 ≤ λ_n ⊥ a_n ≥ 0` over the closed set. All
-    /// contacts start active (the equalities, exact); a contact whose
-    /// force would pull is made inactive (no forces, its rows free), one
-    /// left inactive whose constraint would be violated active again,
-    /// until neither happens. A redundant contact (one of four points of a
+    /// contacts start active (the equalities, exact); the first contact
+    /// (least index, Murty 1974) whose force would pull is made inactive
+    /// (no forces, its rows free), or that, inactive, would penetrate
+    /// active again, until neither happens. A redundant contact (one of four points of a
     /// flat foot) made inactive keeps `a_n = 0` through the others: it
     /// stays closed; a separating one shows its excess `a_n / W_nn > 0`,
     /// which its lift-off event reads. Friction beyond the cone is left to
@@ -185,30 +185,18 @@ impl Constrained {
         let scale_u = self.free[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
         let mut settled = false;
         let mut last = None;
-        for _ in 0..=2 * nb {
+        for _ in 0..=4 * nb + 4 {
             self.solve_active(m);
             let scale_l = self.lambda[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
-            // the most pulling active contact, else the most violated
-            // inactive one
-            let mut worst: Option<(usize, f64)> = None;
-            for (bi, b) in self.blocks.iter().enumerate() {
-                if let (Some(n), true) = (b.normal(), self.active[bi]) {
-                    let l = self.lambda[n];
-                    if l < -1e-12 * scale_l && worst.is_none_or(|(_, w)| l < w) {
-                        worst = Some((bi, l));
-                    }
-                }
-            }
-            if worst.is_none() {
-                for (bi, b) in self.blocks.iter().enumerate() {
-                    if let (Some(n), false) = (b.normal(), self.active[bi]) {
-                        let u = self.u[n];
-                        if u < -1e-12 * scale_u && worst.is_none_or(|(_, w)| u < w) {
-                            worst = Some((bi, u));
-                        }
-                    }
-                }
-            }
+            // Murty's least-index rule: the first contact that pulls while
+            // active or would penetrate while inactive (finite for the
+            // non-degenerate problems; the fallback below takes the rest)
+            let worst = self.blocks.iter().enumerate().find_map(|(bi, b)| {
+                let n = b.normal()?;
+                let violated =
+                    if self.active[bi] { self.lambda[n] < -1e-12 * scale_l } else { self.u[n] < -1e-12 * scale_u };
+                violated.then_some((bi, 0.0))
+            });
             match worst {
                 Some((bi, _)) => {
                     self.active[bi] = !self.active[bi];
