@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::bodies::{ball_model, block_on_ground};
+use common::bodies::{ball_model, ball_on_ground, block_on_ground};
 
 use humdyn::Model;
 use humdyn::contact::{CompliantLaw, ContactShape, Contacts, Environment};
@@ -12,25 +12,6 @@ use humdyn::model::{ModelBuilder, ModelSpec};
 use humdyn::sim::{Formulation, IntegratorKind, JointForces, Outcome, Settings, simulate};
 use humdyn::spatial::Transform;
 use nalgebra::Vector3;
-
-/// The ball's sphere against a ground plane at height 0.
-fn ball_on_ground(model: &Model, r: f64, law: CompliantLaw, normal: Vector3<f64>) -> JointForces {
-    let mut env = Environment::new();
-    let ground = env.add_ground(0.0, normal);
-    env.add_contact(humdyn::contact::Contact {
-        name: "ball".into(),
-        body: 1,
-        placement: Transform::identity(),
-        shape: ContactShape::Sphere { radius: r },
-        surface: ground,
-        law: law.into(),
-        group: Some("ball".into()),
-    });
-    let mut forces = JointForces::new(model);
-    forces.damping = false;
-    forces.contacts = Some(Contacts::new(model, env).expect("environment"));
-    forces
-}
 
 fn settings(f: Formulation, i: IntegratorKind, duration: f64, tol: f64, rate: f64) -> Settings {
     Settings { duration, rate, formulation: f, integrator: i, rtol: tol, atol: tol, step: 1e-5 }

@@ -5,35 +5,16 @@
 
 mod common;
 
-use common::bodies::{ball_model, block_on_ground};
+use common::bodies::{ball_model, ball_on_ground, block_on_ground};
 use common::recorded_state;
 use humdyn::Model;
 use humdyn::algorithms::{center_of_mass, centroidal_momentum, kinetic_energy};
-use humdyn::contact::{Contact, ContactShape, Contacts, Environment, RigidLaw};
+use humdyn::contact::{Contacts, Environment, RigidLaw};
 use humdyn::sim::{Formulation, Impact, IntegratorKind, JointForces, Outcome, Settings, SimError, simulate};
 use humdyn::spatial::Transform;
 use nalgebra::Vector3;
 
 const G: f64 = 9.81;
-
-/// The ball's sphere against the ground plane z = 0 under `law`.
-fn on_ground(model: &Model, r: f64, law: RigidLaw) -> JointForces {
-    let mut env = Environment::new();
-    let ground = env.add_ground(0.0, Vector3::z());
-    env.add_contact(Contact {
-        name: "ball".into(),
-        body: 1,
-        placement: Transform::identity(),
-        shape: ContactShape::Sphere { radius: r },
-        surface: ground,
-        law: law.into(),
-        group: Some("ball".into()),
-    });
-    let mut forces = JointForces::new(model);
-    forces.damping = false;
-    forces.contacts = Some(Contacts::new(model, env).expect("environment"));
-    forces
-}
 
 fn rk45(duration: f64, tol: f64, rate: f64) -> Settings {
     Settings {
@@ -94,7 +75,7 @@ fn a_rigid_ball_rebounds_to_e_squared_of_its_height() {
     for e in [0.0, 0.5, 0.9, 1.0] {
         let model = ball_model(m, r, r + h, G);
         let law = RigidLaw { restitution: e, friction: 0.5, capture_velocity: 0.01 };
-        let forces = on_ground(&model, r, law);
+        let forces = ball_on_ground(&model, r, law, Vector3::z());
         let q0 = [0.0, 0.0, r + h, 1.0, 0.0, 0.0, 0.0];
         let v0 = [0.0; 6];
         let t_fall = (2.0 * h / G).sqrt();
@@ -139,8 +120,15 @@ fn a_bouncing_ball_is_captured_after_finitely_many_bounces() {
     let model = ball_model(m, r, r + h, G);
     let law = RigidLaw { restitution: 0.5, friction: 0.5, capture_velocity: 0.05 };
     let q0 = [0.0, 0.0, r + h, 1.0, 0.0, 0.0, 0.0];
-    let out =
-        simulate(&model, on_ground(&model, r, law), &rk45(2.0, 1e-10, 100.0), &q0, &[0.0; 6], &mut |_| {}).unwrap();
+    let out = simulate(
+        &model,
+        ball_on_ground(&model, r, law, Vector3::z()),
+        &rk45(2.0, 1e-10, 100.0),
+        &q0,
+        &[0.0; 6],
+        &mut |_| {},
+    )
+    .unwrap();
     let v1 = (2.0 * G * h).sqrt();
     // impacts at speed v1 0.5^k while v1 0.5^k · 0.5 ≥ capture: k = 0..=5
     let expected = (0..).take_while(|&k| v1 * 0.5f64.powi(k) * 0.5 >= 0.05).count() + 1;
@@ -162,7 +150,15 @@ fn an_impact_impulse_equals_the_momentum_it_changes() {
         let law = RigidLaw { restitution: e, friction: mu, capture_velocity: 0.01 };
         let q0 = [0.0, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0];
         let v0 = [3.0, -5.0, 2.0, 1.5, 0.4, -2.0];
-        let out = simulate(&model, on_ground(&model, r, law), &rk45(0.15, 1e-11, 1e3), &q0, &v0, &mut |_| {}).unwrap();
+        let out = simulate(
+            &model,
+            ball_on_ground(&model, r, law, Vector3::z()),
+            &rk45(0.15, 1e-11, 1e3),
+            &q0,
+            &v0,
+            &mut |_| {},
+        )
+        .unwrap();
         assert_eq!(out.impacts.len(), 1, "{:?}", out.impacts);
         let imp = &out.impacts[0];
         let t = column(&out, "time");
@@ -238,7 +234,7 @@ fn a_rigid_block_on_an_incline_below_the_friction_angle_does_not_creep() {
 #[test]
 fn the_body_formulation_refuses_rigid_contacts() {
     let model = ball_model(1.0, 0.1, 0.5, G);
-    let forces = on_ground(&model, 0.1, RigidLaw::default());
+    let forces = ball_on_ground(&model, 0.1, RigidLaw::default(), Vector3::z());
     let settings = Settings { formulation: Formulation::Body, ..rk45(0.1, 1e-8, 100.0) };
     let q0 = [0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0];
     match simulate(&model, forces, &settings, &q0, &[0.0; 6], &mut |_| {}) {

@@ -87,7 +87,7 @@ pub(crate) const SLIP_REGULARISATION: f64 = 1e-6;
 impl Rows {
     /// Room for every row of `env` on `model`.
     pub(crate) fn new(model: &Model, env: &Environment) -> Self {
-        let max = 3 * env.contacts.iter().filter(|c| c.law.rigid().is_some()).count() + 5 * env.handholds.len();
+        let max = env.constraint_rows();
         Rows {
             m: 0,
             j: DMatrix::zeros(max, model.nv()),

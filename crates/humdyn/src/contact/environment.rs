@@ -288,7 +288,13 @@ impl Environment {
     /// Whether any contact is rigid or any handhold is present: the run
     /// then has constraints (reduced coordinates only).
     pub fn has_constraints(&self) -> bool {
-        !self.handholds.is_empty() || self.contacts.iter().any(|c| c.law.rigid().is_some())
+        self.constraint_rows() > 0
+    }
+
+    /// The most constraint rows the closed chains can have at once: three
+    /// per rigid contact (normal and tangents), five per handhold.
+    pub fn constraint_rows(&self) -> usize {
+        3 * self.contacts.iter().filter(|c| c.law.rigid().is_some()).count() + 5 * self.handholds.len()
     }
 
     /// The group names, in order of first appearance.

@@ -2,9 +2,11 @@
 //! sticking, slipping — part of the simulated state, changed only at
 //! events, so that every chain's status is recorded over time), the
 //! compliant forces and their generalized forces
-//! `τ_c = Σ_i J_iᵀ φ_i` (paper 000 eq 12's external term), the event
-//! functions that locate touchdown, lift-off, slip and stick, and what
-//! each contact transmits (for the outputs).
+//! `τ_c = Σ_i J_iᵀ φ_i` (paper 000 eq 12's external term), the rigid
+//! contacts' and handholds' constraint rows ([`super::constraint`]) and the
+//! reactions the constrained dynamics solves for them, the event functions
+//! that locate touchdown, lift-off, slip and stick, and what each contact
+//! and handhold transmits (for the outputs).
 //!
 //! Reads `(q, v)`; runs its own forward kinematics (world placements and
 //! velocities) in its own workspace. A force `f` on a contact's body at

@@ -6,7 +6,8 @@
 //!
 //! solved as `a = a₀ + H⁻¹ Bᵀ λ` from the unconstrained `a₀ = ABA(q, v, τ)`
 //! and the multipliers of `(J H⁻¹ Bᵀ) λ = −(J a₀ + J̇ v)` (`H` from CRBA,
-//! factored once per evaluation). With redundant rows (a foot's four
+//! factored once per evaluation; `W = J H⁻¹ Bᵀ` factored on the rows a
+//! solve needs). With redundant rows (a foot's four
 //! contact points all sticking) `J H⁻¹ Bᵀ` is singular: a relative
 //! regularisation [`REGULARISATION`] of its diagonal picks one of the
 //! equivalent force distributions. The same factors serve the projection
@@ -30,6 +31,16 @@ const FALLBACK_SWEEPS: usize = 20_000;
 /// Relative regularisation of the diagonal of `J H⁻¹ Bᵀ`.
 pub(crate) const REGULARISATION: f64 = 1e-12;
 
+/// Why the constrained dynamics has no answer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Unresolved {
+    /// `W` restricted to the active rows cannot be factored (non-finite).
+    Singular,
+    /// The active set and its fallback do not settle; a normal row of a
+    /// contact whose force keeps switching.
+    Switching(usize),
+}
+
 /// Work space of the constrained solves (allocated once; one LU per row
 /// count met).
 #[derive(Debug)]
@@ -40,8 +51,6 @@ pub(crate) struct Constrained {
     y: DMatrix<f64>,
     /// `W = J H⁻¹ Bᵀ`, max rows × max rows.
     w: DMatrix<f64>,
-    /// `W`'s regularised factors, by row count.
-    lus: Vec<Option<DenseLu>>,
     /// The multipliers (max rows).
     pub(crate) lambda: Vec<f64>,
     /// Per row, the constraint's acceleration left by the contact forces
@@ -71,7 +80,6 @@ impl Constrained {
             h: DenseLu::new(nv),
             y: DMatrix::zeros(nv, max_rows),
             w: DMatrix::zeros(max_rows, max_rows),
-            lus: (0..=max_rows).map(|_| None).collect(),
             lambda: vec![0.0; max_rows],
             excess: vec![0.0; max_rows],
             col: vec![0.0; nv],
@@ -98,9 +106,9 @@ impl Constrained {
         }
     }
 
-    /// `Y = H⁻¹ Bᵀ`, `W = J Y` and the factors of `W` (regularised) for
-    /// the rows (after [`Self::factor_mass`]).
-    pub(crate) fn delassus(&mut self, rows: &Rows) -> Result<(), SystemError> {
+    /// `Y = H⁻¹ Bᵀ` and `W = J Y` for the rows (after
+    /// [`Self::factor_mass`]).
+    pub(crate) fn delassus(&mut self, rows: &Rows) {
         let m = rows.m;
         let nv = self.col.len();
         for r in 0..m {
@@ -110,26 +118,10 @@ impl Constrained {
             self.h.solve(&mut self.col);
             self.y.column_mut(r).copy_from_slice(&self.col);
         }
-        let lu = self.lus[m].get_or_insert_with(|| DenseLu::new(m));
-        let mut diag: f64 = 0.0;
         for i in 0..m {
             for r in 0..m {
-                let mut s = 0.0;
-                for k in 0..nv {
-                    s += rows.j[(i, k)] * self.y[(k, r)];
-                }
-                self.w[(i, r)] = s;
-                lu.a[(i, r)] = s;
+                self.w[(i, r)] = (0..nv).map(|k| rows.j[(i, k)] * self.y[(k, r)]).sum();
             }
-            diag = diag.max(self.w[(i, i)].abs());
-        }
-        for i in 0..m {
-            lu.a[(i, i)] += REGULARISATION * diag;
-        }
-        if lu.factor() {
-            Ok(())
-        } else {
-            Err(SystemError::Illegal("the closed chains' constraints are inconsistent (J H⁻¹ Bᵀ is singular)".into()))
         }
     }
 
@@ -139,18 +131,10 @@ impl Constrained {
         &self.w
     }
 
-    /// The multipliers `λ = W⁻¹ rhs` (rhs: one value per row, in
-    /// [`Self::lambda`]), then `out += sign · H⁻¹ Bᵀ λ` (nv).
-    pub(crate) fn apply(&mut self, m: usize, sign: f64, out: &mut [f64]) {
-        if let Some(lu) = &self.lus[m] {
-            lu.solve(&mut self.lambda[..m]);
-        }
+    /// `out += sign · H⁻¹ Bᵀ x` (nv) for `x` one value per row.
+    fn add_y(&self, m: usize, x: &[f64], sign: f64, out: &mut [f64]) {
         for (k, o) in out.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for r in 0..m {
-                s += self.y[(k, r)] * self.lambda[r];
-            }
-            *o += sign * s;
+            *o += sign * (0..m).map(|r| self.y[(k, r)] * x[r]).sum::<f64>();
         }
     }
 
@@ -171,9 +155,9 @@ impl Constrained {
     ///
     /// When the active set cycles (a degenerate set), the forces come from
     /// the projected Gauss–Seidel solve of [`crate::contact::lcp`];
-    /// returns `Err(row)` (a normal row of a contact whose force keeps
-    /// switching) when that does not converge either.
-    pub(crate) fn accelerate(&mut self, rows: &Rows, a: &mut [f64]) -> Result<(), usize> {
+    /// returns [`Unresolved::Switching`] when that does not converge
+    /// either.
+    pub(crate) fn accelerate(&mut self, rows: &Rows, a: &mut [f64]) -> Result<(), Unresolved> {
         let m = rows.m;
         for i in 0..m {
             let ja: f64 = (0..a.len()).map(|k| rows.j[(i, k)] * a[k]).sum();
@@ -186,7 +170,9 @@ impl Constrained {
         let mut settled = false;
         let mut last = None;
         for _ in 0..=4 * nb + 4 {
-            self.solve_active(m);
+            if !self.solve_active(m) {
+                return Err(Unresolved::Singular);
+            }
             let scale_l = self.lambda[..m].iter().fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()));
             // Murty's least-index rule: the first contact that pulls while
             // active or would penetrate while inactive (finite for the
@@ -224,7 +210,7 @@ impl Constrained {
                 FALLBACK_SWEEPS,
             );
             if sweeps >= FALLBACK_SWEEPS {
-                return Err(last.unwrap_or(0));
+                return Err(Unresolved::Switching(last.unwrap_or(0)));
             }
             self.active[..nb].fill(false);
         }
@@ -242,19 +228,13 @@ impl Constrained {
                 }
             }
         }
-        for (k, o) in a.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for r in 0..m {
-                s += self.y[(k, r)] * self.lambda[r];
-            }
-            *o += s;
-        }
+        self.add_y(m, &self.lambda, 1.0, a);
         Ok(())
     }
 
     /// The equalities of the active blocks' rows: `λ` on them from the
     /// regularised `W` restricted to them, 0 elsewhere; `u = free + W λ`.
-    fn solve_active(&mut self, m: usize) {
+    fn solve_active(&mut self, m: usize) -> bool {
         self.idx.clear();
         for (bi, b) in self.blocks.iter().enumerate() {
             if self.active[bi] {
@@ -264,43 +244,61 @@ impl Constrained {
                 }
             }
         }
-        let k = self.idx.len();
-        self.lambda[..m].fill(0.0);
-        if k > 0 {
-            let lu = self.sub[k].get_or_insert_with(|| DenseLu::new(k));
-            let diag = self.idx.iter().fold(0.0f64, |d, &r| d.max(self.w[(r, r)].abs()));
-            for (p, &rp) in self.idx.iter().enumerate() {
-                for (q, &rq) in self.idx.iter().enumerate() {
-                    lu.a[(p, q)] = self.w[(rp, rq)] + if p == q { REGULARISATION * diag } else { 0.0 };
-                }
-                self.rhs[p] = -self.free[rp];
-            }
-            if lu.factor() {
-                lu.solve(&mut self.rhs[..k]);
-                for (p, &r) in self.idx.iter().enumerate() {
-                    self.lambda[r] = self.rhs[p];
-                }
-            }
+        for (p, &r) in self.idx.iter().enumerate() {
+            self.rhs[p] = -self.free[r];
         }
+        let solved = self.solve_rows(m);
         for i in 0..m {
             self.u[i] = self.free[i] + (0..m).map(|j| self.w[(i, j)] * self.lambda[j]).sum::<f64>();
         }
+        solved
+    }
+
+    /// `λ` on the rows `idx` from `W` restricted to them, regularised
+    /// ([`REGULARISATION`]), with right-hand side `rhs` (one per entry of
+    /// `idx`); 0 on the other rows of the first `m`. `false` when the
+    /// matrix cannot be factored.
+    fn solve_rows(&mut self, m: usize) -> bool {
+        let k = self.idx.len();
+        self.lambda[..m].fill(0.0);
+        if k == 0 {
+            return true;
+        }
+        let lu = self.sub[k].get_or_insert_with(|| DenseLu::new(k));
+        let diag = self.idx.iter().fold(0.0f64, |d, &r| d.max(self.w[(r, r)].abs()));
+        for (p, &rp) in self.idx.iter().enumerate() {
+            for (q, &rq) in self.idx.iter().enumerate() {
+                lu.a[(p, q)] = self.w[(rp, rq)] + if p == q { REGULARISATION * diag } else { 0.0 };
+            }
+        }
+        if !lu.factor() {
+            return false;
+        }
+        lu.solve(&mut self.rhs[..k]);
+        for (p, &r) in self.idx.iter().enumerate() {
+            self.lambda[r] = self.rhs[p];
+        }
+        true
     }
 
     /// The mass-weighted correction that zeroes the rows' values `rhs`
     /// (`J x`, or the position residuals): `out -= H⁻¹ Jᵀ W⁻¹ rhs`
-    /// (rows built with `B = J`).
-    pub(crate) fn correct(&mut self, m: usize, rhs: impl Fn(usize) -> f64, out: &mut [f64]) {
+    /// (rows built with `B = J`, after [`Self::delassus`]).
+    pub(crate) fn correct(&mut self, m: usize, rhs: impl Fn(usize) -> f64, out: &mut [f64]) -> Result<(), SystemError> {
+        self.idx.clear();
+        self.idx.extend(0..m);
         for i in 0..m {
-            self.lambda[i] = rhs(i);
+            self.rhs[i] = rhs(i);
         }
-        self.apply(m, -1.0, out);
+        if !self.solve_rows(m) {
+            return Err(SystemError::Illegal("the closed chains' constraints cannot be projected on".into()));
+        }
+        self.add_y(m, &self.lambda, -1.0, out);
+        Ok(())
     }
 
     /// `H⁻¹ Bᵀ Λ` of an impulse `Λ` (one per row) added to `v`.
-    pub(crate) fn add_impulse(&mut self, m: usize, impulse: &[f64], v: &mut [f64]) {
-        for (k, o) in v.iter_mut().enumerate() {
-            *o += (0..m).map(|r| self.y[(k, r)] * impulse[r]).sum::<f64>();
-        }
+    pub(crate) fn add_impulse(&self, m: usize, impulse: &[f64], v: &mut [f64]) {
+        self.add_y(m, impulse, 1.0, v);
     }
 }

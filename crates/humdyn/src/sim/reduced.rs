@@ -6,7 +6,7 @@
 //! and the closed chains' constraints restored after every step; a rigid
 //! contact's touchdown is an impact ([`crate::contact::impact`]).
 
-use super::constrained::Constrained;
+use super::constrained::{Constrained, Unresolved};
 use super::forces::JointForces;
 use super::run::{Handled, Impact, ImpulseAt};
 use crate::Data;
@@ -54,10 +54,7 @@ impl<'m> ReducedSystem<'m> {
             .filter(|&i| model.parents()[i] == 0 && matches!(model.joint(i).kind(), crate::model::JointType::Free))
             .map(|i| model.idx_q(i))
             .collect();
-        let rows = forces.contacts.as_ref().map_or(0, |c| {
-            let env = c.environment();
-            3 * env.contacts.iter().filter(|c| c.law.rigid().is_some()).count() + 5 * env.handholds.len()
-        });
+        let rows = forces.contacts.as_ref().map_or(0, |c| c.environment().constraint_rows());
         let constrained = (rows > 0).then(|| Constrained::new(model, rows));
         ReducedSystem {
             model,
@@ -169,10 +166,10 @@ impl<'m> ReducedSystem<'m> {
                 cs.factor_mass(model, &self.q_origin)?;
                 factored = true;
             }
-            cs.delassus(rows)?;
+            cs.delassus(rows);
             let dq = &mut self.a_work;
             dq.fill(0.0);
-            cs.correct(rows.m, |i| rows.residual[i], dq);
+            cs.correct(rows.m, |i| rows.residual[i], dq)?;
             self.q_work.copy_from_slice(q);
             let _ = model.integrate_into(&self.q_work, dq, 1.0, q);
             changed = true;
@@ -201,9 +198,9 @@ impl<'m> ReducedSystem<'m> {
             return Ok(false);
         }
         cs.factor_mass(model, &self.q_origin)?;
-        cs.delassus(rows)?;
+        cs.delassus(rows);
         let u = &self.u_work;
-        cs.correct(m, |i| u[i], v);
+        cs.correct(m, |i| u[i], v)?;
         Ok(true)
     }
 
@@ -231,57 +228,44 @@ impl<'m> ReducedSystem<'m> {
         if m == 0 {
             return Ok(None);
         }
-        cs.delassus(rows)?;
+        cs.delassus(rows);
         let u_minus: Vec<f64> = (0..m).map(|i| (0..v.len()).map(|k| rows.j[(i, k)] * v[k]).sum()).collect();
         let env = contacts.environment();
         let mut blocks = vec![];
         rows.blocks(&mut blocks);
+        let plastic = Bounce { restitution: 0.0, capture: 0.0 };
         let bounce: Vec<Bounce> = blocks
             .iter()
-            .map(|b| match (*b, b.normal().map(|r| rows.kind[r])) {
-                (_, Some(RowKind::Normal(k))) => {
-                    env.contacts[k].law.rigid().map_or(Bounce { restitution: 0.0, capture: 0.0 }, |l| Bounce {
-                        restitution: l.restitution,
-                        capture: l.capture_velocity,
-                    })
-                }
-                _ => Bounce { restitution: 0.0, capture: 0.0 },
+            .map(|b| match b.normal().map(|r| rows.kind[r]) {
+                Some(RowKind::Normal(k)) => env.contacts[k]
+                    .law
+                    .rigid()
+                    .map_or(plastic, |l| Bounce { restitution: l.restitution, capture: l.capture_velocity }),
+                _ => plastic,
             })
             .collect();
         let sol = impact::solve(cs.w(), m, &u_minus, &blocks, &bounce);
+        // each contact's impulse (its three rows) and each handhold's (its
+        // point rows), and how each contact leaves
         let mut parts: Vec<ImpulseAt> = vec![];
         let mut after: Vec<(usize, bool, nalgebra::Vector3<f64>)> = vec![];
         for (b, closed) in blocks.iter().zip(&sol.closed) {
-            match *b {
-                Block::Normal { .. } => {}
-                Block::Contact { normal: r, .. } => {
-                    let RowKind::Normal(k) = rows.kind[r] else { continue };
-                    let impulse = (r..r + 3).map(|i| rows.force[i] * sol.lambda[i]).sum();
-                    let vt = rows.dir[r + 1] * sol.u_plus[r + 1] + rows.dir[r + 2] * sol.u_plus[r + 2];
-                    parts.push(ImpulseAt {
-                        name: env.contacts[k].name.clone(),
-                        point: contacts.reactions()[k].touch.point,
-                        impulse,
-                    });
-                    after.push((k, *closed, vt));
-                }
-                Block::Bilateral { row } => {
-                    let RowKind::Hold(h, j) = rows.kind[row] else { continue };
-                    if j < 3 {
-                        let hold = &env.handholds[h];
-                        if j == 0 {
-                            parts.push(ImpulseAt {
-                                name: hold.name.clone(),
-                                point: hold.anchor,
-                                impulse: nalgebra::Vector3::zeros(),
-                            });
-                        }
-                        if let Some(p) = parts.iter_mut().rev().find(|p| p.name == hold.name) {
-                            p.impulse += rows.force[row] * sol.lambda[row];
-                        }
-                    }
-                }
+            if let Block::Contact { normal: r, .. } = *b
+                && let RowKind::Normal(k) = rows.kind[r]
+            {
+                let impulse = (r..r + 3).map(|i| rows.force[i] * sol.lambda[i]).sum();
+                let vt = rows.dir[r + 1] * sol.u_plus[r + 1] + rows.dir[r + 2] * sol.u_plus[r + 2];
+                let point = contacts.reactions()[k].touch.point;
+                parts.push(ImpulseAt { name: env.contacts[k].name.clone(), point, impulse });
+                after.push((k, *closed, vt));
             }
+        }
+        for (h, hold) in env.handholds.iter().enumerate() {
+            let impulse = (0..m)
+                .filter(|&r| matches!(rows.kind[r], RowKind::Hold(hh, j) if hh == h && j < 3))
+                .map(|r| rows.force[r] * sol.lambda[r])
+                .sum();
+            parts.push(ImpulseAt { name: hold.name.clone(), point: hold.anchor, impulse });
         }
         let v_before = v.to_vec();
         cs.add_impulse(m, &sol.lambda, v);
@@ -421,15 +405,25 @@ impl MechanicalSystem for ReducedSystem<'_> {
             let m = rows.m;
             if m > 0 {
                 cs.factor_mass(self.model, &self.q_origin)?;
-                cs.delassus(rows)?;
-                if let Err(r) = cs.accelerate(rows, a) {
-                    let name = match rows.kind[r] {
-                        RowKind::Normal(k) | RowKind::Tangent(k, _) => contacts.environment().contacts[k].name.clone(),
-                        RowKind::Hold(h, _) => contacts.environment().handholds[h].name.clone(),
-                    };
-                    return Err(SystemError::Stop(format!(
-                        "the rigid contacts cannot be resolved at t = {t} s: the force of contact `{name}` keeps switching between pulling and letting it penetrate (a degenerate closed set, such as rigid feet on the ground while a hand holds on); give these contacts the compliant law"
-                    )));
+                cs.delassus(rows);
+                match cs.accelerate(rows, a) {
+                    Ok(()) => {}
+                    Err(Unresolved::Singular) => {
+                        return Err(SystemError::Illegal(format!(
+                            "the closed chains' constraints are inconsistent at t = {t} s (J H⁻¹ Bᵀ cannot be factored)"
+                        )));
+                    }
+                    Err(Unresolved::Switching(r)) => {
+                        let name = match rows.kind[r] {
+                            RowKind::Normal(k) | RowKind::Tangent(k, _) => {
+                                contacts.environment().contacts[k].name.clone()
+                            }
+                            RowKind::Hold(h, _) => contacts.environment().handholds[h].name.clone(),
+                        };
+                        return Err(SystemError::Stop(format!(
+                            "the rigid contacts cannot be resolved at t = {t} s: the force of contact `{name}` keeps switching between pulling and letting it penetrate (a degenerate closed set, such as rigid feet on the ground while a hand holds on); give these contacts the compliant law"
+                        )));
+                    }
                 }
             }
             contacts.set_multipliers(&cs.lambda[..m], &cs.excess[..m]);

@@ -1,5 +1,5 @@
-//! Bodies for the contact tests: a free ball and a block on four corner
-//! contacts.
+//! Bodies for the contact tests: a free ball on the ground and a block on
+//! four corner contacts.
 
 use humdyn::Model;
 use humdyn::contact::{ContactLaw, ContactShape, Contacts, Environment, add_ball};
@@ -15,6 +15,27 @@ pub fn ball_model(m: f64, r: f64, z: f64, gravity: f64) -> Model {
     add_ball(&mut spec, "ball", m, r, Vector3::new(0.0, 0.0, z));
     spec.poses.clear();
     ModelBuilder::from_spec(spec).build().expect("ball model")
+}
+
+/// The joint forces of a ball model (body 1, radius `r`) whose sphere
+/// touches the ground plane through the origin with normal `normal`, under
+/// `law`, without joint damping.
+pub fn ball_on_ground(model: &Model, r: f64, law: impl Into<ContactLaw>, normal: Vector3<f64>) -> JointForces {
+    let mut env = Environment::new();
+    let ground = env.add_ground(0.0, normal);
+    env.add_contact(humdyn::contact::Contact {
+        name: "ball".into(),
+        body: 1,
+        placement: Transform::identity(),
+        shape: ContactShape::Sphere { radius: r },
+        surface: ground,
+        law: law.into(),
+        group: Some("ball".into()),
+    });
+    let mut forces = JointForces::new(model);
+    forces.damping = false;
+    forces.contacts = Some(Contacts::new(model, env).expect("environment"));
+    forces
 }
 
 /// A block of mass `m` with half extents `(a, b, h)` on four corner point
