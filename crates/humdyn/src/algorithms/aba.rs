@@ -88,7 +88,7 @@ pub(crate) fn aba_pass<S: Real>(
     data.velocity[0] = Motion::zero();
     for i in 1..nb {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
     }
     if let Some(ext) = external {
         accumulate(data, ext);

@@ -71,7 +71,7 @@ pub fn centroidal_momentum<S: Real>(model: &Model<S>, data: &mut Data<S>, q: &[S
     let mut moment = model.inertia[0].first_moment();
     for i in 1..model.nbodies() {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
         let inertia = model.central_inertia[i].placed(&data.placement[i]);
         h += inertia.mul_motion(&data.velocity[i]);
         m += inertia.mass();

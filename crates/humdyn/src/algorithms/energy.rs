@@ -23,7 +23,7 @@ pub fn kinetic_energy<S: Real>(model: &Model<S>, data: &mut Data<S>, q: &[S], v:
     let mut t = S::zero();
     for i in 1..model.nbodies() {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
         let vl = data.placement[i].inv_act_motion(&data.velocity[i]);
         t += model.inertia[i].kinetic_energy(&vl);
     }

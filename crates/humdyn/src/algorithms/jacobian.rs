@@ -168,7 +168,7 @@ pub fn frame_jacobian_dot_v<S: Real>(
     // order: run the recursion up to `body`.
     for i in 1..=body {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
         acceleration_step(model, data, None, i);
     }
     let x = data.placement[body] * model.frames[frame].placement;
@@ -201,7 +201,7 @@ pub fn frame_velocity<S: Real>(
     data.velocity[0] = Motion::zero();
     for i in 1..=body {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
     }
     let x = data.placement[body] * model.frames[frame].placement;
     Ok(express(&data.velocity[body], &x, reference))

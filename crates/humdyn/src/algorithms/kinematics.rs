@@ -51,21 +51,28 @@ pub(crate) fn placement_step_into<S: Real, const SUBSPACE: bool>(
     i: usize,
 ) {
     let j = &model.joints[i];
-    let xp = &placements[model.parent[i]];
-    let xt = &model.joint_placement[i];
-    let pre = if model.placement_unrotated[i] { Transform::new(xp.rot, xp.rot * xt.trans + xp.trans) } else { xp * xt };
+    let pre = joint_frame(model, placements, i);
     let (iq, iv) = (model.idx_q[i], model.idx_v[i]);
     let (nq, nv) = (model.nqs[i], model.nvs[i]);
     placements[i] = j.kind.world_kinematics::<SUBSPACE>(j.aligned, &pre, &q[iq..iq + nq], &mut cdof[iv..iv + nv]);
 }
 
+/// The world placement of body `i`'s joint frame: its parent's placement
+/// (from `placements`) times the joint placement.
+#[inline(always)]
+fn joint_frame<S: Real>(model: &Model<S>, placements: &[Transform<S>], i: usize) -> Transform<S> {
+    let xp = &placements[model.parent[i]];
+    let xt = &model.joint_placement[i];
+    if model.placement_unrotated[i] { Transform::new(xp.rot, xp.rot * xt.trans + xp.trans) } else { xp * xt }
+}
+
 /// The velocity pass for body `i` (after its position step): world spatial
 /// velocity and the joint's velocity-product acceleration.
 #[inline(always)]
-pub(crate) fn velocity_step<S: Real>(model: &Model<S>, data: &mut Data<S>, v: &[S], i: usize) {
+pub(crate) fn velocity_step<S: Real>(model: &Model<S>, data: &mut Data<S>, q: &[S], v: &[S], i: usize) {
     let j = &model.joints[i];
-    let iv = model.idx_v[i];
-    let nv = model.nvs[i];
+    let (iq, iv) = (model.idx_q[i], model.idx_v[i]);
+    let (nq, nv) = (model.nqs[i], model.nvs[i]);
     let vp = data.velocity[model.parent[i]];
     let cdof = &data.cdof[iv..iv + nv];
     let qd = &v[iv..iv + nv];
@@ -74,7 +81,8 @@ pub(crate) fn velocity_step<S: Real>(model: &Model<S>, data: &mut Data<S>, v: &[
         vi += *s * r;
     }
     data.velocity[i] = vi;
-    data.bias[i] = j.kind.bias(&vp, cdof, qd);
+    let placements = &data.placement;
+    data.bias[i] = j.kind.bias(&vp, cdof, &q[iq..iq + nq], qd, || joint_frame(model, placements, i));
 }
 
 /// `a_i = a_λ + S q̈ + c` for body `i` (after its velocity step; `a = None`
@@ -123,7 +131,7 @@ pub fn forward_kinematics_vel<S: Real>(model: &Model<S>, data: &mut Data<S>, q: 
     data.velocity[0] = Motion::zero();
     for i in 1..model.nbodies() {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
         let c = data.placement[i].act_point(&model.inertia[i].com());
         data.com_position[i] = c;
         data.com_velocity[i] = data.velocity[i].linear_at(&c);
@@ -148,7 +156,7 @@ pub fn forward_kinematics_acc<S: Real>(
     data.acceleration[0] = Motion::zero();
     for i in 1..model.nbodies() {
         position_step(model, data, q, i);
-        velocity_step(model, data, v, i);
+        velocity_step(model, data, q, v, i);
         acceleration_step(model, data, Some(a), i);
         let c = data.placement[i].act_point(&model.inertia[i].com());
         let (vi, ai) = (data.velocity[i], data.acceleration[i]);

@@ -53,7 +53,7 @@ pub(crate) fn rnea_pass<S: Real>(
     for i in 1..nb {
         position_step(model, data, q, i);
         match v {
-            Some(v) => velocity_step(model, data, v, i),
+            Some(v) => velocity_step(model, data, q, v, i),
             None => {
                 data.velocity[i] = Motion::zero();
                 data.bias[i] = Motion::zero();

@@ -185,7 +185,7 @@ impl Contacts {
         d.acceleration[0] = crate::spatial::Motion::zero();
         for i in 1..model.nbodies() {
             position_step(model, d, q, i);
-            velocity_step(model, d, v, i);
+            velocity_step(model, d, q, v, i);
             acceleration_step(model, d, None, i);
         }
         for k in 0..self.env.contacts.len() {
@@ -256,7 +256,7 @@ impl Contacts {
         d.velocity[0] = crate::spatial::Motion::zero();
         for i in 1..model.nbodies() {
             position_step(model, d, q, i);
-            velocity_step(model, d, v, i);
+            velocity_step(model, d, q, v, i);
         }
     }
 

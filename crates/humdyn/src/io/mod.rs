@@ -12,11 +12,16 @@
 //!   a model, an initial state, forces and settings.
 
 mod error;
+pub mod bvh;
 pub mod load;
+pub mod loads;
 pub mod model_file;
+pub mod osim;
 pub mod scenario;
 pub mod stl;
+pub mod sto;
 pub mod torques;
+pub mod trc;
 pub mod urdf;
 mod urdf_export;
 mod xml;

@@ -144,6 +144,7 @@ pub(crate) fn build(model: &Model) -> (Vec<JointConstraint>, usize) {
             }
             JointType::Euler { .. } | JointType::Spherical => vec![point],
             JointType::Free | JointType::Spring6 => vec![],
+            JointType::Custom(_) => unreachable!("BodyCoordinates::new refuses custom joints"),
             JointType::Fixed => {
                 let mut v = vec![point];
                 v.extend(lock);

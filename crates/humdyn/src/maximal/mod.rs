@@ -120,6 +120,16 @@ pub enum BodyError {
         /// What it lacks.
         problem: String,
     },
+    /// A joint the body-coordinate constraints cannot express.
+    #[error(
+        "joint `{joint}` is a {kind} joint, which the body-coordinate formulation cannot express (its placement is a function of its coordinates): use the reduced formulation"
+    )]
+    Joint {
+        /// The joint's name.
+        joint: String,
+        /// Its type name.
+        kind: &'static str,
+    },
 }
 
 /// A model in body coordinates: per body `(r, p)` and `(ṙ, ṗ)`, its
@@ -164,6 +174,9 @@ impl<'m> BodyCoordinates<'m> {
     pub fn new(model: &'m Model, forces: JointForces) -> Result<Self, BodyError> {
         let n = model.nbodies() - 1;
         let (mut mass, mut inertia, mut inertia_inv, mut com) = (vec![], vec![], vec![], vec![]);
+        if let Some(j) = model.joints()[1..].iter().find(|j| matches!(j.kind(), JointType::Custom(_))) {
+            return Err(BodyError::Joint { joint: j.name().to_string(), kind: j.kind().type_name() });
+        }
         for i in 1..model.nbodies() {
             let inr = &model.inertias()[i];
             let m = inr.mass();

@@ -683,6 +683,9 @@ fn check_spec(b: &BodySpec, triangle_inequality: bool) -> Result<(), BuildError>
     let (nq, nv) = (b.joint.nq(), b.joint.nv());
     let bad =
         |field: &'static str, problem: String| BuildError::BadJointData { joint: b.joint_name.clone(), field, problem };
+    if let JointType::Custom(c) = &b.joint {
+        c.check().map_err(|problem| bad("transform", problem))?;
+    }
     let check = |field: &'static str, v: &Option<Vec<f64>>, n: usize, nonneg: bool| -> Result<(), BuildError> {
         if let Some(v) = v {
             if v.len() != n {

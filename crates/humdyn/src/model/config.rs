@@ -116,6 +116,11 @@ impl Model<f64> {
                     }
                 }
                 super::JointType::Prismatic { .. } => qs[0] = draw(rng, 0, 0.5),
+                super::JointType::Custom(c) => {
+                    for (k, x) in qs.iter_mut().enumerate() {
+                        *x = draw(rng, k, if c.rotational(k) { PI } else { 0.5 });
+                    }
+                }
                 super::JointType::Spherical => random_quaternion(rng, qs),
                 super::JointType::Free | super::JointType::Spring6 => {
                     for (k, x) in qs.iter_mut().enumerate().take(3) {
@@ -177,6 +182,14 @@ impl Model<f64> {
                 super::JointType::Free | super::JointType::Spring6 => {
                     for k in 0..3 {
                         v[iv + k] = rotation(rng);
+                    }
+                }
+                super::JointType::Custom(c) => {
+                    for (k, x) in qs.iter_mut().enumerate() {
+                        if c.rotational(k) {
+                            *x = within(rng, j.lower[k], j.upper[k]);
+                            v[iv + k] = rotation(rng);
+                        }
                     }
                 }
                 super::JointType::Fixed | super::JointType::Prismatic { .. } => {}

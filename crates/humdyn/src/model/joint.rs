@@ -13,7 +13,9 @@
 //! | euler (sequence `a1 a2 a3`) | 3 | 3 | intrinsic angles, `R = R_a1 R_a2 R_a3` | angle rates |
 //! | spherical | 4 | 3 | unit quaternion `(w, x, y, z)` child→parent | angular velocity, child frame |
 //! | free, spring6 | 7 | 6 | position of the child origin in the parent joint frame, then quaternion `(w, x, y, z)` | `(ω, v)` of the child, in the child frame (angular first) |
+//! | custom | n | n | the coordinates its functions take (rad or m) | their rates |
 
+use super::custom::CustomJoint;
 use crate::scalar::{Real, real};
 use crate::spatial::rotation::{
     Axis, EulerSequence, exp_se3, exp_so3, log_se3, log_so3, quat_from_slice, quat_matrix, quat_to_slice, rot_axis,
@@ -21,6 +23,7 @@ use crate::spatial::rotation::{
 };
 use crate::spatial::{Motion, Transform};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use std::sync::Arc;
 
 /// The kinematic type of a joint, with its geometric parameters.
 ///
@@ -63,6 +66,9 @@ pub enum JointType<S: Real = f64> {
     /// kinematically a free joint, with stiffness and damping about a rest
     /// pose given by the joint's [`JointSpring`].
     Spring6,
+    /// Rotations and translations that are functions of the joint's
+    /// coordinates (OpenSim's CustomJoint; see [`CustomJoint`]).
+    Custom(Arc<CustomJoint>),
 }
 
 impl<S: Real> JointType<S> {
@@ -75,6 +81,7 @@ impl<S: Real> JointType<S> {
             JointType::Euler { .. } => 3,
             JointType::Spherical => 4,
             JointType::Free | JointType::Spring6 => 7,
+            JointType::Custom(c) => c.coordinates,
         }
     }
 
@@ -86,11 +93,13 @@ impl<S: Real> JointType<S> {
             JointType::Universal { .. } => 2,
             JointType::Euler { .. } | JointType::Spherical => 3,
             JointType::Free | JointType::Spring6 => 6,
+            JointType::Custom(c) => c.coordinates,
         }
     }
 
     /// The type's name as used in files and JSON: `fixed`, `revolute`,
-    /// `prismatic`, `universal`, `euler`, `spherical`, `free`, `spring6`.
+    /// `prismatic`, `universal`, `euler`, `spherical`, `free`, `spring6`,
+    /// `custom`.
     pub fn type_name(&self) -> &'static str {
         match self {
             JointType::Fixed => "fixed",
@@ -101,6 +110,7 @@ impl<S: Real> JointType<S> {
             JointType::Spherical => "spherical",
             JointType::Free => "free",
             JointType::Spring6 => "spring6",
+            JointType::Custom(_) => "custom",
         }
     }
 
@@ -138,6 +148,7 @@ impl<S: Real> JointType<S> {
             JointType::Free | JointType::Spring6 => {
                 Transform::new(quat_matrix(&q[3..7]), Vector3::new(q[0], q[1], q[2]))
             }
+            JointType::Custom(c) => c.transform(q),
         }
     }
 
@@ -232,6 +243,7 @@ impl<S: Real> JointType<S> {
                 }
                 Transform::new(r, pos)
             }
+            JointType::Custom(c) => c.world_kinematics::<S, SUBSPACE>(pre, q, cdof),
         }
     }
 
@@ -243,9 +255,18 @@ impl<S: Real> JointType<S> {
     /// spherical, free): `c = v_parent × v_J`. Axes carried by the preceding
     /// rotation of the same joint (universal, Euler): each axis moves with
     /// the frame before it, `c = Σ_k (v_parent + Σ_{j<k} w_j) × w_k` with
-    /// `w_k = S_k q̇_k`.
+    /// `w_k = S_k q̇_k`. Custom joints add their functions' own term
+    /// ([`CustomJoint`]), which needs the joint's `q` and the joint frame's
+    /// world placement (`pre`, only evaluated for them).
     #[inline(always)]
-    pub(crate) fn bias(&self, v_parent: &Motion<S>, cdof: &[Motion<S>], qd: &[S]) -> Motion<S> {
+    pub(crate) fn bias(
+        &self,
+        v_parent: &Motion<S>,
+        cdof: &[Motion<S>],
+        q: &[S],
+        qd: &[S],
+        pre: impl FnOnce() -> Transform<S>,
+    ) -> Motion<S> {
         match self {
             JointType::Fixed => Motion::zero(),
             JointType::Universal { .. } | JointType::Euler { .. } => {
@@ -257,6 +278,13 @@ impl<S: Real> JointType<S> {
                     frame_v += w;
                 }
                 c
+            }
+            JointType::Custom(c) => {
+                let mut vj = Motion::zero();
+                for (s, &r) in cdof.iter().zip(qd) {
+                    vj += *s * r;
+                }
+                v_parent.cross(&vj) + c.own_bias(&pre(), q, qd)
             }
             _ => {
                 let mut vj = Motion::zero();
@@ -299,6 +327,7 @@ impl<S: Real> JointType<S> {
                     out[k + 3] = Motion::new(z, Axis::from_index(k).unit());
                 }
             }
+            JointType::Custom(c) => c.local_subspace(q, out),
         }
     }
 
@@ -463,6 +492,7 @@ impl JointType<f64> {
                 out[..3].copy_from_slice(x.trans.as_slice());
                 quaternion(r, &near[3..7], &mut out[3..7]);
             }
+            JointType::Custom(c) => c.coordinates_of(x, near, out),
         }
     }
 
@@ -478,6 +508,7 @@ impl JointType<f64> {
             JointType::Spherical => JointType::Spherical,
             JointType::Free => JointType::Free,
             JointType::Spring6 => JointType::Spring6,
+            JointType::Custom(c) => JointType::Custom(c.clone()),
         }
     }
 }

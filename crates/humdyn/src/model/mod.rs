@@ -10,6 +10,7 @@
 mod builder;
 mod chain;
 mod config;
+mod custom;
 pub use config::QUATERNION_TOLERANCE;
 pub(crate) use config::check_finite;
 mod frame;
@@ -21,6 +22,7 @@ mod shape;
 pub use builder::{BodySpec, BuildError, ChainSpec, ModelBuilder, ModelSpec, PoseSpec, ShapeSpec, SiteSpec};
 pub use chain::Chain;
 pub use frame::{Frame, FrameKind};
+pub use custom::{AxisFunction, CubicPieces, CustomJoint, FunctionError, TransformAxis};
 pub use joint::{AxisLimit, Joint, JointSpring, JointType, RotationLimits};
 pub use layout::{Layout, Quantity};
 pub use shape::{Geometry, Shape};
@@ -322,6 +324,7 @@ pub(crate) fn coordinate_names<S: Real>(name: &str, kind: &JointType<S>, velocit
                 suffixed(&["qw", "qx", "qy", "qz"])
             }
         }
+        JointType::Custom(c) => c.names.clone(),
         JointType::Free | JointType::Spring6 => {
             if velocity {
                 suffixed(&["wx", "wy", "wz", "vx", "vy", "vz"])

@@ -2,7 +2,10 @@
 //! spatial_v2's `autoTree`): every joint type, random placements, masses
 //! and physically valid inertias.
 
-use super::{BodySpec, BuildError, JointSpring, JointType, Model, ModelBuilder};
+use super::{
+    AxisFunction, BodySpec, BuildError, CubicPieces, CustomJoint, JointSpring, JointType, Model, ModelBuilder,
+    TransformAxis,
+};
 use crate::spatial::Transform;
 use crate::spatial::rotation::{EulerSequence, exp_so3};
 use nalgebra::{Matrix3, Vector3};
@@ -23,6 +26,49 @@ pub fn all_joint_types<R: Rng + ?Sized>(rng: &mut R) -> Vec<JointType<f64>> {
         JointType::Free,
         JointType::Spring6,
     ]
+}
+
+/// A random function-based joint of `coordinates` coordinates named
+/// `{prefix}0`, `{prefix}1`, ...: rotations about random axes and
+/// translations along random axes, each driven by a random coordinate (or
+/// constant) through a linear, polynomial, spline or scaled-spline
+/// function, so that its transform, subspace and bias all vary with q.
+pub fn random_custom_joint<R: Rng + ?Sized>(rng: &mut R, coordinates: usize, prefix: &str) -> JointType<f64> {
+    let function = |rng: &mut R| -> AxisFunction {
+        match rng.random_range(0..4) {
+            0 => AxisFunction::Linear { slope: rng.random_range(0.5..1.5), intercept: rng.random_range(-0.2..0.2) },
+            1 => AxisFunction::Polynomial((0..4).map(|_| rng.random_range(-0.5..0.5)).collect()),
+            k => {
+                let x: Vec<f64> = (0..7).map(|i| -3.0 + i as f64 + rng.random_range(-0.3..0.3)).collect();
+                let y: Vec<f64> = x.iter().map(|_| rng.random_range(-0.3..0.3)).collect();
+                let spline = AxisFunction::Spline(CubicPieces::fmm(&x, &y).expect("increasing knots"));
+                if k == 2 {
+                    spline
+                } else {
+                    AxisFunction::Multiplier { scale: rng.random_range(0.5..2.0), function: Box::new(spline) }
+                }
+            }
+        }
+    };
+    let axis = |rng: &mut R, k: usize| {
+        // every coordinate drives at least one axis; the others pick one or none
+        let coordinate = if k < coordinates {
+            Some(k)
+        } else if rng.random_bool(0.7) {
+            Some(rng.random_range(0..coordinates))
+        } else {
+            None
+        };
+        TransformAxis { axis: random_unit(rng), coordinate, function: function(rng) }
+    };
+    let rotations = [axis(rng, 0), axis(rng, 3), axis(rng, 4)];
+    let translations = [axis(rng, 1), axis(rng, 2), axis(rng, 5)];
+    JointType::Custom(std::sync::Arc::new(CustomJoint {
+        coordinates,
+        names: (0..coordinates).map(|k| format!("{prefix}{k}")).collect(),
+        rotations,
+        translations,
+    }))
 }
 
 /// A unit vector uniform on the sphere.

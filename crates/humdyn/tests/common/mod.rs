@@ -40,6 +40,15 @@ pub fn random_trees(seed: u64) -> Vec<Model> {
 pub fn all_models() -> Vec<(String, Model)> {
     let mut out: Vec<(String, Model)> =
         random_trees(7).into_iter().enumerate().map(|(k, m)| (format!("random_tree_{k}"), m)).collect();
+    // function-based (OpenSim custom) joints of 1, 2 and 3 coordinates
+    let mut r = Pcg64::seed_from_u64(11);
+    let types: Vec<_> = [1, 2, 3, 1]
+        .iter()
+        .enumerate()
+        .map(|(k, &n)| humdyn::model::random::random_custom_joint(&mut r, n, &format!("custom{k}_")))
+        .chain([humdyn::model::JointType::Revolute { axis: nalgebra::Vector3::x() }])
+        .collect();
+    out.push(("custom_tree".into(), random_tree(&mut r, 10, true, &types).expect("custom tree")));
     out.push(("simple_humanoid".into(), shipped("simple_humanoid.urdf", true)));
     out.push(("romeo_small".into(), shipped("romeo_small.urdf", true)));
     out.push(("romeo_small_fixed".into(), shipped("romeo_small.urdf", false)));

@@ -1,0 +1,142 @@
+//! Measured external loads over time: each external force's force, point
+//! and free-moment columns interpolated by natural cubic splines (not
+//! filtered, as OpenSim's tool does; an explicit low-pass is an option),
+//! turned into world wrenches on the model's bodies at any time.
+
+use super::InverseError;
+use crate::algorithms::ExternalWrench;
+use crate::io::loads::{ExternalForce, ExternalLoads};
+use crate::io::sto::Table;
+use crate::motion::{CubicEnd, CubicSpline, butterworth_zero_phase, filtfilt};
+use crate::spatial::Transform;
+use nalgebra::Vector3;
+
+/// Where an OpenSim body (or `ground`) is in the model: the body index and
+/// the placement of the OpenSim body frame in that body's frame.
+pub type BodyLookup<'a> = dyn Fn(&str) -> Option<(usize, Transform<f64>)> + 'a;
+
+/// One external force, splined.
+#[derive(Clone, Debug)]
+pub struct AppliedForce {
+    /// Its name (e.g. `right`).
+    pub name: String,
+    /// The body it acts on (model index) and the OpenSim body frame in it.
+    pub body: (usize, Transform<f64>),
+    /// The body the force and torque are expressed in (`None`: ground).
+    pub force_frame: Option<(usize, Transform<f64>)>,
+    /// The body the point is expressed in (`None`: ground).
+    pub point_frame: Option<(usize, Transform<f64>)>,
+    force: [CubicSpline; 3],
+    point: Option<[CubicSpline; 3]>,
+    torque: Option<[CubicSpline; 3]>,
+}
+
+/// The loads of a trial, ready to evaluate.
+#[derive(Clone, Debug)]
+pub struct Loads {
+    /// The forces.
+    pub forces: Vec<AppliedForce>,
+    /// The ground frame's placement in the model's world (identity for an
+    /// OpenSim model; the Y-up to Z-up rotation for the human model).
+    pub ground: Transform<f64>,
+    /// A description of the interpolation (and filter) for headers.
+    pub description: String,
+}
+
+/// One force's value at a time, in the model's world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadSample {
+    /// Force, N.
+    pub force: Vector3<f64>,
+    /// Point of application, m.
+    pub point: Vector3<f64>,
+    /// Free moment, N·m.
+    pub torque: Vector3<f64>,
+}
+
+impl Loads {
+    /// Splines `table`'s columns as `loads` says. `lookup` finds the bodies;
+    /// `ground` places OpenSim's ground in the model's world; `lowpass`
+    /// (Hz, order 4 zero-lag) filters the columns first when given.
+    pub fn new(
+        loads: &ExternalLoads,
+        table: &Table,
+        lookup: &BodyLookup,
+        ground: Transform<f64>,
+        lowpass: Option<f64>,
+    ) -> Result<Self, InverseError> {
+        let times = table.times();
+        let spline = |f: &ExternalForce, prefix: &str| -> Result<[CubicSpline; 3], InverseError> {
+            let cols = f.columns(table, prefix).map_err(InverseError::Loads)?;
+            let mk = |k: usize| -> Result<CubicSpline, InverseError> {
+                let mut y: Vec<f64> = table.rows.iter().map(|r| r[cols[k]]).collect();
+                if let Some(fc) = lowpass {
+                    let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
+                    let filt = butterworth_zero_phase(4, fc, 1.0 / dt, false).map_err(InverseError::Signal)?;
+                    y = filtfilt(&filt, &y).map_err(InverseError::Signal)?;
+                }
+                CubicSpline::new(&times, &y, CubicEnd::Natural).map_err(InverseError::Signal)
+            };
+            Ok([mk(0)?, mk(1)?, mk(2)?])
+        };
+        let find = |f: &ExternalForce, body: &str, what: &str| {
+            lookup(body).ok_or_else(|| {
+                InverseError::Loads(format!(
+                    "external force \"{}\" (line {}): its {what} \"{body}\" is not a body of the model",
+                    f.name, f.line
+                ))
+            })
+        };
+        let frame =
+            |f: &ExternalForce, body: &str, what: &str| -> Result<Option<(usize, Transform<f64>)>, InverseError> {
+                if body == "ground" { Ok(None) } else { find(f, body, what).map(Some) }
+            };
+        let mut forces = vec![];
+        for f in &loads.forces {
+            forces.push(AppliedForce {
+                name: f.name.clone(),
+                body: find(f, &f.body, "body")?,
+                force_frame: frame(f, &f.force_frame, "force frame")?,
+                point_frame: frame(f, &f.point_frame, "point frame")?,
+                force: spline(f, &f.force)?,
+                point: f.point.as_deref().map(|p| spline(f, p)).transpose()?,
+                torque: f.torque.as_deref().map(|p| spline(f, p)).transpose()?,
+            });
+        }
+        let description = match lowpass {
+            None => "natural cubic spline interpolation, not filtered".into(),
+            Some(fc) => format!("zero-lag 4th-order Butterworth at {fc} Hz, then natural cubic spline interpolation"),
+        };
+        Ok(Self { forces, ground, description })
+    }
+
+    /// Every force at time `t`, in world coordinates, given the bodies'
+    /// world placements (`placement(body)`), into `samples` and `wrenches`
+    /// (cleared first).
+    pub fn evaluate(
+        &self,
+        t: f64,
+        placement: &dyn Fn(usize) -> Transform<f64>,
+        samples: &mut Vec<LoadSample>,
+        wrenches: &mut Vec<ExternalWrench>,
+    ) {
+        samples.clear();
+        wrenches.clear();
+        let v = |s: &[CubicSpline; 3]| Vector3::new(s[0].value(t), s[1].value(t), s[2].value(t));
+        let world_of = |frame: &Option<(usize, Transform<f64>)>| match frame {
+            None => self.ground,
+            Some((b, x)) => placement(*b) * *x,
+        };
+        for f in &self.forces {
+            let xf = world_of(&f.force_frame);
+            let force = xf.rot * v(&f.force);
+            let torque = f.torque.as_ref().map_or(Vector3::zeros(), |s| xf.rot * v(s));
+            let point = match &f.point {
+                Some(p) => world_of(&f.point_frame).act_point(&v(p)),
+                None => (placement(f.body.0) * f.body.1).trans,
+            };
+            samples.push(LoadSample { force, point, torque });
+            wrenches.push(ExternalWrench::world(f.body.0, point, force, torque));
+        }
+    }
+}

@@ -1,0 +1,108 @@
+//! One recorded trial end to end: an OpenSim coordinate file (`.mot`/`.sto`)
+//! on an OpenSim model, with force plates, through the chosen signal path,
+//! to a [`Solution`] whose generalized forces carry OpenSim's coordinate
+//! names and signs (`hip_flexion_r_moment`, `pelvis_ty_force`, ...).
+
+use super::{CoordinateMap, DirectMap, Filter, InverseError, Loads, Problem, Reported, Solution, differentiate, solve};
+use crate::Model;
+use crate::io::loads::ExternalLoads;
+use crate::io::osim::OsimImport;
+use crate::io::sto::Table;
+use crate::spatial::Transform;
+
+/// The external loads of a trial: the plate data and what acts where.
+pub struct Plates<'a> {
+    /// The force-plate storage table.
+    pub table: &'a Table,
+    /// Which columns act on which body.
+    pub loads: &'a ExternalLoads,
+    /// Low-pass the plate data first (Hz), or not (OpenSim's default).
+    pub lowpass: Option<f64>,
+}
+
+/// The motion's coordinate columns (all but time), converted to radians
+/// where the file is in degrees and the coordinate `rotational(name)`.
+pub fn motion_columns(
+    motion: &Table,
+    rotational: &dyn Fn(&str) -> Option<bool>,
+) -> Result<(Vec<String>, Vec<Vec<f64>>), InverseError> {
+    let degrees = motion.in_degrees.unwrap_or(false);
+    let mut names = vec![];
+    let mut cols = vec![];
+    for (k, label) in motion.labels.iter().enumerate().skip(1) {
+        let Some(rot) = rotational(label) else { continue };
+        let scale = if degrees && rot { std::f64::consts::PI / 180.0 } else { 1.0 };
+        names.push(label.clone());
+        cols.push(motion.rows.iter().map(|r| r[k] * scale).collect());
+    }
+    Ok((names, cols))
+}
+
+/// Inverse dynamics of an OpenSim coordinate file on an imported OpenSim
+/// model. Coordinates the file lacks keep their defaults; columns that are
+/// not coordinates of the model are reported in the error if none match.
+pub fn osim_trial(
+    osim: &OsimImport,
+    motion: &Table,
+    plates: Option<&Plates>,
+    filter: Filter,
+    header: Vec<String>,
+    progress: Option<&dyn Fn(usize, usize)>,
+) -> Result<Solution, InverseError> {
+    let model = &osim.model;
+    let (names, cols) = motion_columns(motion, &|n| osim.coordinate(n).map(|c| c.rotational))?;
+    if names.is_empty() {
+        return Err(InverseError::Motion(format!(
+            "none of the motion's columns ({}) is a coordinate of the model ({})",
+            motion.labels[1..].join(", "),
+            osim.coordinates.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    let index: Vec<usize> = names.iter().map(|n| osim.coordinate(n).map_or(0, |c| c.index)).collect();
+    let rest = model.pose("default").map(<[f64]>::to_vec).unwrap_or_else(|| model.neutral().as_slice().to_vec());
+    let map = DirectMap { index, rest };
+    let reported: Vec<Reported> = osim
+        .coordinates
+        .iter()
+        .map(|c| Reported { name: c.name.clone(), dof: c.index, sign: 1.0, rotational: c.rotational })
+        .collect();
+    run(model, motion, &names, &cols, &map, &reported, plates, &|b| osim.body_transform(b), Transform::identity(), filter, header, progress)
+}
+
+/// The common part: differentiate, spline the loads, solve.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run(
+    model: &Model,
+    motion: &Table,
+    names: &[String],
+    cols: &[Vec<f64>],
+    map: &dyn CoordinateMap,
+    reported: &[Reported],
+    plates: Option<&Plates>,
+    lookup: &super::loads::BodyLookup,
+    ground: Transform<f64>,
+    filter: Filter,
+    mut header: Vec<String>,
+    progress: Option<&dyn Fn(usize, usize)>,
+) -> Result<Solution, InverseError> {
+    let times = motion.times();
+    let (start, end) = (times[0], times[times.len() - 1]);
+    let diff = differentiate(&times, cols, filter, start, end)?;
+    let loads = plates.map(|p| Loads::new(p.loads, p.table, lookup, ground, p.lowpass)).transpose()?;
+    header.push(format!("humdyn_coordinate_filter={}", filter.describe()));
+    if let Some(l) = &loads {
+        header.push(format!("humdyn_external_loads={}", l.description));
+    } else {
+        header.push("humdyn_external_loads=none".into());
+    }
+    solve(&Problem {
+        model,
+        motion: &diff,
+        motion_names: names,
+        map,
+        loads: loads.as_ref(),
+        reported,
+        header,
+        progress,
+    })
+}
