@@ -32,6 +32,8 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// Run a scenario file; write its results into a folder.
     Run(commands::simulate::RunArgs),
+    /// Inverse dynamics of a recorded motion (OpenSim coordinates, force plates): joint torques, reactions, residuals.
+    Inverse(commands::inverse::Args),
 }
 
 #[derive(Subcommand)]
@@ -69,6 +71,7 @@ fn main() -> ExitCode {
         Command::BenchOde(a) => commands::bench_ode::run(&a),
         Command::Simulate(a) => commands::simulate::run_simulate(&a),
         Command::Run(a) => commands::simulate::run_scenario(&a),
+        Command::Inverse(a) => commands::inverse::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

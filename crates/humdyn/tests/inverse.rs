@@ -50,3 +50,55 @@ fn subject_model_reproduces_opensim_inverse_dynamics() {
     assert!(dt < 1e-7);
     assert!(worst < 0.05, "worst difference {worst}");
 }
+
+/// Pearson correlation and RMS difference as % of the reference's range.
+fn agreement(ours: &[f64], theirs: &[f64]) -> (f64, f64) {
+    let n = ours.len() as f64;
+    let (ma, mb) = (ours.iter().sum::<f64>() / n, theirs.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb, mut se) = (0.0, 0.0, 0.0, 0.0);
+    for (a, b) in ours.iter().zip(theirs) {
+        sab += (a - ma) * (b - mb);
+        saa += (a - ma) * (a - ma);
+        sbb += (b - mb) * (b - mb);
+        se += (a - b) * (a - b);
+    }
+    let range = theirs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - theirs.iter().cloned().fold(f64::INFINITY, f64::min);
+    (sab / (saa * sbb).sqrt(), 100.0 * (se / n).sqrt() / range)
+}
+
+const LEG_MOMENTS: [&str; 6] = [
+    "hip_flexion_r_moment",
+    "knee_angle_r_moment",
+    "ankle_angle_r_moment",
+    "hip_flexion_l_moment",
+    "knee_angle_l_moment",
+    "ankle_angle_l_moment",
+];
+
+fn human_against_opensim(o: &humdyn::human::HumanOptions, hip: nalgebra::Vector3<f64>, min_r: f64, max_rms: f64) {
+    let Some(d) = data_dir() else { return };
+    let model = humdyn::human::human(o).expect("human");
+    let motion = sto::parse_file(&d.join("subject01_walk_IK.mot")).expect("mot");
+    let grf = sto::parse_file(&d.join("subject01_walk_grf.mot")).expect("grf");
+    let ext = loads::parse_file(&d.join("subject01_walk_grf.xml")).expect("xml");
+    let reference = sto::parse_file(&d.join("subject01_walk_ID.sto")).expect("ID");
+    let plates = Plates { table: &grf, loads: &ext, lowpass: None };
+    let (sol, ignored) =
+        humdyn::inverse::trial::human_trial(&model, hip, &motion, Some(&plates), Filter::OpenSim { cutoff: 6.0 }, vec![], None)
+            .expect("ID");
+    println!("ignored columns {ignored:?}");
+    for label in LEG_MOMENTS {
+        let (r, rms) = agreement(&sol.generalized.column(label).unwrap(), &reference.column(label).unwrap());
+        println!("{label:24} r = {r:.4}, RMS = {rms:.2} % of OpenSim's range");
+        assert!(r >= min_r && rms <= max_rms, "{label}: r {r}, rms {rms} %");
+    }
+}
+
+#[test]
+fn human_scaled_by_height_and_mass_follows_opensim() {
+    let mut o = humdyn::human::HumanOptions::new(1.80, 72.6, humdyn::human::Sex::Male);
+    o.three_dof = humdyn::human::ThreeDof::Euler;
+    o.rigid_spine = true;
+    let h = humdyn::inverse::trial::GENERIC_HIP_OFFSET;
+    human_against_opensim(&o, nalgebra::Vector3::new(h[0], h[1], 0.0), 0.98, 8.0);
+}

@@ -6,5 +6,6 @@ pub mod eval;
 pub mod export;
 pub mod human;
 pub mod info;
+pub mod inverse;
 pub mod picture;
 pub mod simulate;

@@ -11,6 +11,7 @@
 //! - [`loads`]: force plates and other external loads over time;
 //! - this file: the frame loop ([`solve`]) and its outputs ([`Solution`]).
 
+pub mod human;
 pub mod loads;
 pub mod signal;
 pub mod trial;
@@ -44,21 +45,29 @@ pub enum InverseError {
 
 /// Maps the differentiated motion coordinates of one frame (`q_m`, `q̇_m`,
 /// `q̈_m`, one per motion column) to the model's `q` (nq), `v` and `a`
-/// (nv).
+/// (nv), and the model's generalized forces back to the reported ones.
 pub trait CoordinateMap {
     /// Fills `q`, `v`, `a`.
     fn map(&self, qm: &[f64], qdm: &[f64], qddm: &[f64], q: &mut [f64], v: &mut [f64], a: &mut [f64]);
+    /// The reported generalized forces.
+    fn reported(&self) -> &[Reported];
+    /// The reported generalized forces (one per [`Self::reported`]) from
+    /// the model's `tau` (nv) at the motion coordinates `qm`.
+    fn forces(&self, qm: &[f64], tau: &[f64], out: &mut [f64]);
 }
 
 /// The motion's columns are model coordinates: column `k` is q index
 /// `index[k]` (a joint with `nq = nv`, which holds for revolute, prismatic
-/// and custom joints); the others keep `rest` (and zero rates).
+/// and custom joints); the others keep `rest` (and zero rates). The
+/// reported forces are `sign · τ[dof]`.
 #[derive(Clone, Debug)]
 pub struct DirectMap {
     /// q (= v) index of each motion column.
     pub index: Vec<usize>,
     /// The configuration of the coordinates the motion does not give (nq).
     pub rest: Vec<f64>,
+    /// The generalized forces reported.
+    pub reported: Vec<Reported>,
 }
 
 impl CoordinateMap for DirectMap {
@@ -70,6 +79,16 @@ impl CoordinateMap for DirectMap {
             q[i] = qm[k];
             v[i] = qdm[k];
             a[i] = qddm[k];
+        }
+    }
+
+    fn reported(&self) -> &[Reported] {
+        &self.reported
+    }
+
+    fn forces(&self, _qm: &[f64], tau: &[f64], out: &mut [f64]) {
+        for (o, r) in out.iter_mut().zip(&self.reported) {
+            *o = r.sign * tau[r.dof];
         }
     }
 }
@@ -139,8 +158,6 @@ pub struct Problem<'a> {
     pub map: &'a dyn CoordinateMap,
     /// The external loads, if measured.
     pub loads: Option<&'a Loads>,
-    /// The generalized forces to report.
-    pub reported: &'a [Reported],
     /// Header lines recorded in every table (settings).
     pub header: Vec<String>,
     /// Called after each frame with (frames done, total).
@@ -193,7 +210,8 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
         }
         let tau = rnea_with_external(model, &mut data, &q, &v, &a, &wrenches)?.clone();
         let mut row = vec![t];
-        row.extend(p.reported.iter().map(|r| r.sign * tau[r.dof]));
+        row.resize(1 + p.map.reported().len(), 0.0);
+        p.map.forces(&qm, tau.as_slice(), &mut row[1..]);
         generalized.push(row);
 
         let mut row = vec![t];
@@ -265,7 +283,7 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
         t
     };
     let mut labels = vec!["time".to_string()];
-    labels.extend(p.reported.iter().map(Reported::label));
+    labels.extend(p.map.reported().iter().map(Reported::label));
     let generalized = with_header("Inverse Dynamics Generalized Forces", labels, generalized);
     let mut labels = vec!["time".to_string()];
     labels.extend(p.motion_names.iter().cloned());

@@ -60,13 +60,25 @@ pub fn osim_trial(
     }
     let index: Vec<usize> = names.iter().map(|n| osim.coordinate(n).map_or(0, |c| c.index)).collect();
     let rest = model.pose("default").map(<[f64]>::to_vec).unwrap_or_else(|| model.neutral().as_slice().to_vec());
-    let map = DirectMap { index, rest };
     let reported: Vec<Reported> = osim
         .coordinates
         .iter()
         .map(|c| Reported { name: c.name.clone(), dof: c.index, sign: 1.0, rotational: c.rotational })
         .collect();
-    run(model, motion, &names, &cols, &map, &reported, plates, &|b| osim.body_transform(b), Transform::identity(), filter, header, progress)
+    let map = DirectMap { index, rest, reported };
+    run(
+        model,
+        motion,
+        &names,
+        &cols,
+        &map,
+        plates,
+        &|b| osim.body_transform(b),
+        Transform::identity(),
+        filter,
+        header,
+        progress,
+    )
 }
 
 /// The common part: differentiate, spline the loads, solve.
@@ -77,7 +89,6 @@ pub(crate) fn run(
     names: &[String],
     cols: &[Vec<f64>],
     map: &dyn CoordinateMap,
-    reported: &[Reported],
     plates: Option<&Plates>,
     lookup: &super::loads::BodyLookup,
     ground: Transform<f64>,
@@ -95,14 +106,52 @@ pub(crate) fn run(
     } else {
         header.push("humdyn_external_loads=none".into());
     }
-    solve(&Problem {
-        model,
-        motion: &diff,
-        motion_names: names,
-        map,
-        loads: loads.as_ref(),
-        reported,
-        header,
-        progress,
-    })
+    solve(&Problem { model, motion: &diff, motion_names: names, map, loads: loads.as_ref(), header, progress })
+}
+
+/// The mid-point of gait2392's generic hip joint centres in its pelvis
+/// frame (Delp et al. 1990; the generic model stands 1.80 m): scaled by
+/// stature when no subject model gives it, m.
+pub const GENERIC_HIP_OFFSET: [f64; 2] = [-0.0707, -0.0661];
+
+/// The mid-point of an OpenSim model's hip joint centres (`femur_r`,
+/// `femur_l` joints) in its pelvis frame, if it has them.
+pub fn osim_hip_offset(osim: &OsimImport) -> Option<nalgebra::Vector3<f64>> {
+    let (_, pelvis) = osim.body_transform("pelvis")?;
+    let mut sum = nalgebra::Vector3::zeros();
+    for s in ["r", "l"] {
+        let b = osim.model.body_index(&format!("femur_{s}"))?;
+        if osim.model.parents()[b] != osim.model.body_index("pelvis")? {
+            return None;
+        }
+        sum += pelvis.inverse().act_point(&osim.model.joint_placements()[b].trans);
+    }
+    Some(sum / 2.0)
+}
+
+/// Inverse dynamics of an OpenSim gait coordinate file on the humdyn human
+/// body `model` (Euler joints, rigid spine), through the joint map of
+/// [`super::human`], with `hip_offset` the mid-hip point in OpenSim's pelvis
+/// frame. Force-plate bodies are mapped to the human's segments.
+pub fn human_trial(
+    model: &Model,
+    hip_offset: nalgebra::Vector3<f64>,
+    motion: &Table,
+    plates: Option<&Plates>,
+    filter: Filter,
+    header: Vec<String>,
+    progress: Option<&dyn Fn(usize, usize)>,
+) -> Result<(Solution, Vec<String>), InverseError> {
+    let (names, cols) = motion_columns(motion, &|n| Some(!matches!(n, "pelvis_tx" | "pelvis_ty" | "pelvis_tz")))?;
+    let map = super::human::HumanMap::new(model, &names, hip_offset).map_err(InverseError::Motion)?;
+    if map.reported().is_empty() {
+        return Err(InverseError::Motion(format!(
+            "none of the motion's columns ({}) is an OpenSim gait coordinate the human model replays",
+            names.join(", ")
+        )));
+    }
+    let ground = Transform::from_rotation(super::human::ground_to_world());
+    let lookup = |b: &str| super::human::human_body_of(model, b).map(|i| (i, Transform::identity()));
+    let sol = run(model, motion, &names, &cols, &map, plates, &lookup, ground, filter, header, progress)?;
+    Ok((sol, map.ignored.clone()))
 }

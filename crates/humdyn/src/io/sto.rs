@@ -72,6 +72,26 @@ impl Table {
     }
 }
 
+impl Table {
+    /// The table as CSV: `# ` lines with the name and header, then the
+    /// labels and the rows (shortest round-trip digits).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::new();
+        if !self.name.is_empty() {
+            let _ = writeln!(s, "# {}", self.name);
+        }
+        for h in &self.header {
+            let _ = writeln!(s, "# {h}");
+        }
+        let _ = writeln!(s, "{}", self.labels.join(","));
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(|x| format!("{x}")).collect();
+            let _ = writeln!(s, "{}", line.join(","));
+        }
+        s
+    }
+}
+
 /// Reads a storage file; errors carry the file's path.
 pub fn parse_file(path: &std::path::Path) -> Result<Table, ImportError> {
     let name = path.display().to_string();

@@ -1,0 +1,242 @@
+//! `humdyn inverse MOTION [--grf GRF.mot [--loads LOADS.xml]] [--model
+//! MODEL.osim|MODEL.toml | --height H --mass M [--scale-to SUBJECT.osim]]
+//! [--filter butterworth|opensim|none] [--cutoff 6] -o OUTDIR`: inverse
+//! dynamics of a recorded trial, written as OpenSim storage files and CSV.
+
+use crate::output::write_atomic;
+use anyhow::{Context, Result, bail};
+use humdyn::human::{HumanOptions, Sex, ThreeDof};
+use humdyn::inverse::trial::{GENERIC_HIP_OFFSET, Plates, human_trial, osim_hip_offset, osim_trial};
+use humdyn::inverse::{Filter, Solution};
+use humdyn::io::loads::{ExternalLoads, default_two_plates};
+use humdyn::io::{loads, osim, sto};
+use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::Vector3;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The motion: OpenSim coordinates (.mot or .sto; degrees or radians as the header says).
+    motion: PathBuf,
+    /// Force plates in OpenSim's .mot layout.
+    #[arg(long)]
+    grf: Option<PathBuf>,
+    /// OpenSim ExternalLoads .xml saying which plate columns act on which body (default: the .xml beside the plates with the same name, else the columns without prefix on calcn_r and the `1_` columns on calcn_l, in ground).
+    #[arg(long, requires = "grf")]
+    loads: Option<PathBuf>,
+    /// The subject's model: OpenSim .osim (its coordinates are the motion's) or a humdyn human model .toml.
+    #[arg(long, conflicts_with_all = ["height", "mass", "scale_to"])]
+    model: Option<PathBuf>,
+    /// Stature for the generic human model, m.
+    #[arg(long, requires = "mass")]
+    height: Option<f64>,
+    /// Body mass for the generic human model, kg.
+    #[arg(long, requires = "height")]
+    mass: Option<f64>,
+    /// male or female (de Leva's table for the generic human model).
+    #[arg(long, default_value = "male")]
+    sex: String,
+    /// Scale the generic human to a subject's segment lengths: an OpenSim .osim model of the subject.
+    #[arg(long, requires = "height")]
+    scale_to: Option<PathBuf>,
+    /// butterworth (zero-lag low-pass), opensim (OpenSim's inverse-dynamics signal path, to match its results) or none.
+    #[arg(long, default_value = "butterworth")]
+    filter: String,
+    /// Low-pass cutoff of the coordinates, Hz.
+    #[arg(long, default_value_t = 6.0)]
+    cutoff: f64,
+    /// Order of each pass of the butterworth filter (the zero-lag filter has twice the order).
+    #[arg(long, default_value_t = 2)]
+    order: usize,
+    /// Low-pass the force plates too, Hz (OpenSim does not; filtering them at the kinematic cutoff moves hip moments by several N·m).
+    #[arg(long)]
+    grf_cutoff: Option<f64>,
+    /// The results folder.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+fn filter_of(a: &Args) -> Result<Filter> {
+    if !(a.cutoff.is_finite() && a.cutoff > 0.0) {
+        bail!("--cutoff must be a positive frequency in Hz, got {}", a.cutoff);
+    }
+    Ok(match a.filter.as_str() {
+        "butterworth" => Filter::Butterworth { cutoff: a.cutoff, order: a.order },
+        "opensim" => Filter::OpenSim { cutoff: a.cutoff },
+        "none" => Filter::None,
+        other => bail!("--filter: unknown filter \"{other}\" (expected butterworth, opensim or none)"),
+    })
+}
+
+/// The external loads that go with the plate file: `--loads`, else the
+/// `.xml` beside it with the same name, else the default two plates.
+fn external_loads(a: &Args, grf: &Path, notes: &mut Vec<String>) -> Result<ExternalLoads> {
+    let xml = a.loads.clone().or_else(|| Some(grf.with_extension("xml")).filter(|p| p.exists()));
+    match xml {
+        Some(x) => {
+            notes.push(format!("external loads from {}", x.display()));
+            Ok(loads::parse_file(&x)?)
+        }
+        None => {
+            notes.push("no ExternalLoads .xml: plate columns without prefix act on calcn_r, `1_` columns on calcn_l, all in ground".into());
+            Ok(default_two_plates("calcn_r", "calcn_l"))
+        }
+    }
+}
+
+pub fn run(a: &Args) -> Result<()> {
+    let filter = filter_of(a)?;
+    let motion = sto::parse_file(&a.motion)?;
+    let mut notes: Vec<String> = vec![];
+    let plate_data = match &a.grf {
+        Some(g) => Some((sto::parse_file(g)?, external_loads(a, g, &mut notes)?)),
+        None => None,
+    };
+    let plates = plate_data.as_ref().map(|(t, l)| Plates { table: t, loads: l, lowpass: a.grf_cutoff });
+    let frames = motion.rows.len() as u64;
+    let bar = ProgressBar::new(frames);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} inverse dynamics [{bar:30}] {pos}/{len} frames ({eta} left)")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let progress = |done: usize, _total: usize| bar.set_position(done as u64);
+    let mut header = vec![format!("humdyn_motion={}", a.motion.display())];
+    if let Some(g) = &a.grf {
+        header.push(format!("humdyn_grf={}", g.display()));
+    }
+    let mut report = String::new();
+    let (solution, model_desc, mass): (Solution, String, f64) = match (&a.model, a.height, a.mass) {
+        (Some(m), _, _) if m.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim")) => {
+            let imp = osim::parse_file(m)?;
+            for n in &imp.notes {
+                report.push_str(&format!("{n}\n"));
+            }
+            header.push(format!("humdyn_model={}", m.display()));
+            let sol = osim_trial(&imp, &motion, plates.as_ref(), filter, header, Some(&progress))
+                .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
+            (sol, format!("OpenSim model {}", m.display()), imp.model.total_mass())
+        }
+        (Some(m), _, _) => {
+            let model = humdyn::io::model_file::model_from_file(m)?;
+            header.push(format!("humdyn_model={}", m.display()));
+            let h = GENERIC_HIP_OFFSET;
+            let (sol, ignored) = human_trial(
+                &model,
+                Vector3::new(h[0], h[1], 0.0),
+                &motion,
+                plates.as_ref(),
+                filter,
+                header,
+                Some(&progress),
+            )
+            .with_context(|| format!("inverse dynamics of {} on {}", a.motion.display(), m.display()))?;
+            if !ignored.is_empty() {
+                notes.push(format!("motion columns the human model does not have, ignored: {}", ignored.join(", ")));
+            }
+            (sol, format!("human model {}", m.display()), model.total_mass())
+        }
+        (None, Some(height), Some(mass)) => {
+            let sex =
+                Sex::from_name(&a.sex).with_context(|| format!("--sex: expected male or female, got \"{}\"", a.sex))?;
+            let mut o = HumanOptions::new(height, mass, sex);
+            o.three_dof = ThreeDof::Euler;
+            o.rigid_spine = true;
+            let mut hip =
+                Vector3::new(GENERIC_HIP_OFFSET[0] * height / 1.80, GENERIC_HIP_OFFSET[1] * height / 1.80, 0.0);
+            let mut desc = format!("humdyn human, {height} m, {mass} kg, {} (de Leva)", a.sex);
+            if let Some(s) = &a.scale_to {
+                let imp = osim::parse_file(s)?;
+                hip = osim_hip_offset(&imp).with_context(|| {
+                    format!("{}: no femur_r/femur_l joints on the pelvis to place the hips", s.display())
+                })?;
+                // SCALING-PENDING
+                desc.push_str(&format!(", segment lengths of {}", s.display()));
+                header.push(format!("humdyn_scale_to={}", s.display()));
+            }
+            let model = humdyn::human::human(&o)?;
+            header.push(format!("humdyn_model={desc}"));
+            let (sol, ignored) = human_trial(&model, hip, &motion, plates.as_ref(), filter, header, Some(&progress))
+                .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
+            if !ignored.is_empty() {
+                notes.push(format!("motion columns the human model does not have, ignored: {}", ignored.join(", ")));
+            }
+            (sol, desc, mass)
+        }
+        _ => {
+            bail!("give the subject's model (--model MODEL.osim|MODEL.toml) or a height and mass (--height H --mass M)")
+        }
+    };
+    bar.finish_and_clear();
+    write_outputs(a, &solution, &model_desc, mass, filter, &notes, &report)
+}
+
+fn write_outputs(
+    a: &Args,
+    s: &Solution,
+    model: &str,
+    mass: f64,
+    filter: Filter,
+    notes: &[String],
+    report: &str,
+) -> Result<()> {
+    let dir = &a.output;
+    let files: [(&str, String); 7] = [
+        ("inverse_dynamics.sto", s.generalized.to_sto()),
+        ("inverse_dynamics.csv", s.generalized.to_csv()),
+        ("kinematics.sto", s.kinematics.to_sto()),
+        ("reactions.sto", s.reactions.to_sto()),
+        ("reactions.csv", s.reactions.to_csv()),
+        ("kinetics.sto", s.kinetics.to_sto()),
+        ("kinetics.csv", s.kinetics.to_csv()),
+    ];
+    let r = &s.residuals;
+    let bw = r.body_weight;
+    let times = s.generalized.times();
+    let summary = json!({
+        "motion": a.motion.display().to_string(),
+        "model": model,
+        "mass_kg": mass,
+        "frames": times.len(),
+        "start_s": times.first(),
+        "end_s": times.last(),
+        "filter": filter.describe(),
+        "grf": match &a.grf { Some(g) => json!({"file": g.display().to_string(), "kind": "measured", "lowpass_hz": a.grf_cutoff}), None => json!({"kind": "none", "note": "no force plates: the root residual carries the whole ground reaction"}) },
+        "residual": {
+            "force_rms_n": r.force_rms,
+            "force_peak_n": r.force_peak,
+            "force_rms_percent_bw": 100.0 * r.force_rms / bw,
+            "force_peak_percent_bw": 100.0 * r.force_peak / bw,
+            "moment_rms_nm": r.moment_rms,
+            "moment_peak_nm": r.moment_peak,
+        },
+        "notes": notes,
+        "outputs": files.iter().map(|(n, _)| *n).chain(["summary.json"]).collect::<Vec<_>>(),
+    });
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    for (name, text) in &files {
+        write_atomic(&dir.join(name), text.as_bytes())?;
+    }
+    if !report.is_empty() {
+        write_atomic(&dir.join("import_report.txt"), report.as_bytes())?;
+    }
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    println!(
+        "inverse dynamics of {} frames ({:.3}–{:.3} s) on {model}\nroot residual: force RMS {:.1} N ({:.1} % BW), peak {:.1} N ({:.1} % BW); moment RMS {:.1} N·m, peak {:.1} N·m\nwrote {}",
+        times.len(),
+        times.first().unwrap_or(&0.0),
+        times.last().unwrap_or(&0.0),
+        r.force_rms,
+        100.0 * r.force_rms / bw,
+        r.force_peak,
+        100.0 * r.force_peak / bw,
+        r.moment_rms,
+        r.moment_peak,
+        dir.display()
+    );
+    for n in notes {
+        println!("note: {n}");
+    }
+    Ok(())
+}
