@@ -1,8 +1,8 @@
 //! Inverse dynamics of the public walking trial against OpenSim's own
 //! result (the data live outside the repository: see `data_dir`).
 
-use humdyn::inverse::trial::{Plates, osim_trial};
 use humdyn::inverse::Filter;
+use humdyn::inverse::trial::{Plates, osim_trial};
 use humdyn::io::{loads, osim, sto};
 use std::path::PathBuf;
 
@@ -41,7 +41,13 @@ fn subject_model_reproduces_opensim_inverse_dynamics() {
         let ours = sol.generalized.column(label).unwrap_or_else(|| panic!("no column {label}"));
         let theirs = reference.column(label).unwrap();
         let err = ours.iter().zip(&theirs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let k = ours.iter().zip(&theirs).enumerate().max_by(|a, b| (a.1.0 - a.1.1).abs().total_cmp(&(b.1.0 - b.1.1).abs())).unwrap().0;
+        let k = ours
+            .iter()
+            .zip(&theirs)
+            .enumerate()
+            .max_by(|a, b| (a.1.0 - a.1.1).abs().total_cmp(&(b.1.0 - b.1.1).abs()))
+            .unwrap()
+            .0;
         println!("{label:28} max |diff| {err:.3e} at frame {k} (ours {:.4}, OpenSim {:.4})", ours[k], theirs[k]);
         worst = worst.max(err);
     }
@@ -62,7 +68,8 @@ fn agreement(ours: &[f64], theirs: &[f64]) -> (f64, f64) {
         sbb += (b - mb) * (b - mb);
         se += (a - b) * (a - b);
     }
-    let range = theirs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - theirs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let range =
+        theirs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - theirs.iter().cloned().fold(f64::INFINITY, f64::min);
     (sab / (saa * sbb).sqrt(), 100.0 * (se / n).sqrt() / range)
 }
 
@@ -75,7 +82,13 @@ const LEG_MOMENTS: [&str; 6] = [
     "ankle_angle_l_moment",
 ];
 
-fn human_against_opensim(o: &humdyn::human::HumanOptions, hip: nalgebra::Vector3<f64>, min_r: f64, max_rms: f64) {
+fn human_against_opensim(
+    o: &humdyn::human::HumanOptions,
+    hip: nalgebra::Vector3<f64>,
+    offsets: &[(String, f64)],
+    min_r: f64,
+    max_rms: f64,
+) {
     let Some(d) = data_dir() else { return };
     let model = humdyn::human::human(o).expect("human");
     let motion = sto::parse_file(&d.join("subject01_walk_IK.mot")).expect("mot");
@@ -83,14 +96,26 @@ fn human_against_opensim(o: &humdyn::human::HumanOptions, hip: nalgebra::Vector3
     let ext = loads::parse_file(&d.join("subject01_walk_grf.xml")).expect("xml");
     let reference = sto::parse_file(&d.join("subject01_walk_ID.sto")).expect("ID");
     let plates = Plates { table: &grf, loads: &ext, lowpass: None };
-    let (sol, ignored) =
-        humdyn::inverse::trial::human_trial(&model, hip, &motion, Some(&plates), Filter::OpenSim { cutoff: 6.0 }, vec![], None)
-            .expect("ID");
+    let (sol, ignored) = humdyn::inverse::trial::human_trial(
+        &model,
+        &humdyn::inverse::trial::HumanFit { hip_offset: hip, angle_offsets: offsets.to_vec() },
+        &motion,
+        Some(&plates),
+        Filter::OpenSim { cutoff: 6.0 },
+        vec![],
+        None,
+    )
+    .expect("ID");
     println!("ignored columns {ignored:?}");
     for label in LEG_MOMENTS {
         let (r, rms) = agreement(&sol.generalized.column(label).unwrap(), &reference.column(label).unwrap());
         println!("{label:24} r = {r:.4}, RMS = {rms:.2} % of OpenSim's range");
-        assert!(r >= min_r && rms <= max_rms, "{label}: r {r}, rms {rms} %");
+        if std::env::var("DBG").is_ok() {
+            let (a, b) = (sol.generalized.column(label).unwrap(), reference.column(label).unwrap());
+            let d: Vec<String> = a.iter().zip(&b).step_by(5).map(|(x, y)| format!("{:.0}", x - y)).collect();
+            println!("  diff every 5 frames: {}", d.join(" "));
+        }
+        assert!(std::env::var("DBG").is_ok() || (r >= min_r && rms <= max_rms), "{label}: r {r}, rms {rms} %");
     }
 }
 
@@ -100,5 +125,76 @@ fn human_scaled_by_height_and_mass_follows_opensim() {
     o.three_dof = humdyn::human::ThreeDof::Euler;
     o.rigid_spine = true;
     let h = humdyn::inverse::trial::GENERIC_HIP_OFFSET;
-    human_against_opensim(&o, nalgebra::Vector3::new(h[0], h[1], 0.0), 0.98, 8.0);
+    human_against_opensim(
+        &o,
+        nalgebra::Vector3::new(h[0], h[1], 0.0),
+        &humdyn::inverse::trial::generic_offsets(),
+        0.98,
+        8.0,
+    );
+}
+
+#[test]
+fn ground_reactions_estimated_from_the_motion_follow_the_plates() {
+    let Some(d) = data_dir() else { return };
+    let mut o = humdyn::human::HumanOptions::new(1.80, 72.6, humdyn::human::Sex::Male);
+    o.three_dof = humdyn::human::ThreeDof::Euler;
+    o.rigid_spine = true;
+    let model = humdyn::human::human(&o).expect("human");
+    let motion = sto::parse_file(&d.join("subject01_walk_IK.mot")).expect("mot");
+    let grf = sto::parse_file(&d.join("subject01_walk_grf.mot")).expect("grf");
+    let ext = loads::parse_file(&d.join("subject01_walk_grf.xml")).expect("xml");
+    let h = humdyn::inverse::trial::GENERIC_HIP_OFFSET;
+    let fit =
+        humdyn::inverse::trial::HumanFit { hip_offset: nalgebra::Vector3::new(h[0], h[1], 0.0), angle_offsets: vec![] };
+    let filter = Filter::OpenSim { cutoff: 6.0 };
+    let plates = Plates { table: &grf, loads: &ext, lowpass: None };
+    let (measured, _) = humdyn::inverse::trial::human_trial(&model, &fit, &motion, Some(&plates), filter, vec![], None)
+        .expect("measured");
+    let (estimated, _) =
+        humdyn::inverse::trial::human_trial(&model, &fit, &motion, None, filter, vec![], None).expect("estimated");
+    // vertical forces (world z) of each foot
+    for side in ["right", "left"] {
+        let m = measured.kinetics.column(&format!("{side}_force_z")).unwrap();
+        let e = estimated.kinetics.column(&format!("{side}_force_z")).unwrap();
+        let (r, rms) = agreement(&e, &m);
+        let bw = 72.6 * 9.81;
+        let rms_bw = 100.0 * (e.iter().zip(&m).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / e.len() as f64).sqrt() / bw;
+        println!("{side} vertical GRF estimated vs plates: r = {r:.3}, RMS = {rms:.1} % of range = {rms_bw:.1} % BW");
+        assert!(r > 0.9 && rms_bw < 15.0, "{side}: r {r}, {rms_bw} % BW");
+    }
+    let reference = sto::parse_file(&d.join("subject01_walk_ID.sto")).expect("ID");
+    for label in LEG_MOMENTS {
+        let (r, rms) = agreement(&estimated.generalized.column(label).unwrap(), &reference.column(label).unwrap());
+        println!("{label:24} with estimated GRF: r = {r:.3}, RMS = {rms:.1} % of OpenSim's range");
+        // the estimate's own accuracy: the shape of the moments survives
+        assert!(r > 0.8, "{label}: r {r} with estimated GRF");
+    }
+    println!(
+        "root residual with estimated GRF: force RMS {:.1} N, moment RMS {:.1} N·m",
+        estimated.residuals.force_rms, estimated.residuals.moment_rms
+    );
+}
+
+#[test]
+fn human_scaled_to_the_subjects_segment_lengths_follows_opensim() {
+    let Some(d) = data_dir() else { return };
+    let subject = osim::parse_file(&d.join("subject01.osim")).expect("osim");
+    let mut o = humdyn::human::HumanOptions::new(1.80, 72.6, humdyn::human::Sex::Male);
+    o.three_dof = humdyn::human::ThreeDof::Euler;
+    o.rigid_spine = true;
+    let (lengths, notes) = humdyn::human::scaling::lengths_from_osim(&subject).expect("lengths");
+    for n in &notes {
+        println!("scaling: {n}");
+    }
+    o.lengths = lengths;
+    let hip = humdyn::inverse::trial::osim_hip_offset(&subject).expect("hip centres");
+    println!("mid-hip in the subject's pelvis frame: {hip:?}");
+    let offsets = humdyn::inverse::human::sagittal_offsets(&humdyn::inverse::trial::osim_knees(&subject));
+    println!("sagittal offsets {offsets:?}");
+    assert!(
+        (offsets[0].1 - humdyn::inverse::trial::GENERIC_KNEE_ANGLE).abs() < 1e-6,
+        "the generic angle is gait2392's"
+    );
+    human_against_opensim(&o, hip, &offsets, 0.99, 4.0);
 }

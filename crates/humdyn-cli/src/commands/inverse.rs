@@ -6,12 +6,11 @@
 use crate::output::write_atomic;
 use anyhow::{Context, Result, bail};
 use humdyn::human::{HumanOptions, Sex, ThreeDof};
-use humdyn::inverse::trial::{GENERIC_HIP_OFFSET, Plates, human_trial, osim_hip_offset, osim_trial};
+use humdyn::inverse::trial::{HumanFit, Plates, human_trial, osim_trial};
 use humdyn::inverse::{Filter, Solution};
 use humdyn::io::loads::{ExternalLoads, default_two_plates};
 use humdyn::io::{loads, osim, sto};
 use indicatif::{ProgressBar, ProgressStyle};
-use nalgebra::Vector3;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -121,10 +120,9 @@ pub fn run(a: &Args) -> Result<()> {
         (Some(m), _, _) => {
             let model = humdyn::io::model_file::model_from_file(m)?;
             header.push(format!("humdyn_model={}", m.display()));
-            let h = GENERIC_HIP_OFFSET;
             let (sol, ignored) = human_trial(
                 &model,
-                Vector3::new(h[0], h[1], 0.0),
+                &HumanFit::generic(1.80),
                 &motion,
                 plates.as_ref(),
                 filter,
@@ -143,21 +141,23 @@ pub fn run(a: &Args) -> Result<()> {
             let mut o = HumanOptions::new(height, mass, sex);
             o.three_dof = ThreeDof::Euler;
             o.rigid_spine = true;
-            let mut hip =
-                Vector3::new(GENERIC_HIP_OFFSET[0] * height / 1.80, GENERIC_HIP_OFFSET[1] * height / 1.80, 0.0);
+            let mut fit = HumanFit::generic(height);
             let mut desc = format!("humdyn human, {height} m, {mass} kg, {} (de Leva)", a.sex);
             if let Some(s) = &a.scale_to {
                 let imp = osim::parse_file(s)?;
-                hip = osim_hip_offset(&imp).with_context(|| {
+                fit = HumanFit::subject(&imp).with_context(|| {
                     format!("{}: no femur_r/femur_l joints on the pelvis to place the hips", s.display())
                 })?;
-                // SCALING-PENDING
+                let (lengths, scale_notes) = humdyn::human::scaling::lengths_from_osim(&imp)
+                    .with_context(|| format!("segment lengths from {}", s.display()))?;
+                o.lengths = lengths;
+                notes.extend(scale_notes);
                 desc.push_str(&format!(", segment lengths of {}", s.display()));
                 header.push(format!("humdyn_scale_to={}", s.display()));
             }
             let model = humdyn::human::human(&o)?;
             header.push(format!("humdyn_model={desc}"));
-            let (sol, ignored) = human_trial(&model, hip, &motion, plates.as_ref(), filter, header, Some(&progress))
+            let (sol, ignored) = human_trial(&model, &fit, &motion, plates.as_ref(), filter, header, Some(&progress))
                 .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
             if !ignored.is_empty() {
                 notes.push(format!("motion columns the human model does not have, ignored: {}", ignored.join(", ")));

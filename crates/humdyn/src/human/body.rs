@@ -52,10 +52,25 @@
 //!   lacks (medial epicondyles and malleoli), placed from the segment
 //!   dimensions: starting points for registration to a static trial, not
 //!   measured anatomy.
+//!
+//! **The subject's own lengths** ([`HumanOptions::lengths`], see
+//! [`super::scaling`]) replace the values above where given: the thigh,
+//! shank, ankle height, foot, heel position, hip and trunk lengths, upper
+//! arm and forearm. The segment masses stay de Leva's fractions of the body
+//! mass; each segment's mass centre (percent of its length) and radii of
+//! gyration (fractions of its length) follow its new length, so inertias
+//! scale with the length squared. The upper body rests on the hips: longer
+//! legs raise the trunk, head and arms unchanged. The trunk (mid-hip to C7)
+//! keeps its length unless given; given, its three segments are scaled by
+//! one factor, and the shoulder joint centres keep their place as a
+//! fraction of it. The head (C7 to vertex), neck and hands never change.
+//! The stature is then no longer exactly H: [`standing_stature`] gives it.
+//! A foot length given without `heel_behind_ankle` keeps the ankle at 19.5 %
+//! of it from the heel.
 
 use super::deleva::{self, DeLeva, SegmentParameters, drillis_contini as dc};
 use super::limits::{LimitedJoint, bounds};
-use super::{HumanError, HumanOptions, InertiaModel, Sex, ThreeDof};
+use super::{HumanError, HumanOptions, InertiaModel, SegmentLengths, Sex, ThreeDof};
 use crate::model::{BodySpec, ChainSpec, Geometry, JointSpring, JointType, Model, ModelBuilder, RotationLimits};
 use crate::spatial::Transform;
 use crate::spatial::rotation::EulerSequence;
@@ -91,7 +106,7 @@ const SHOULDER_BELOW_ACROMION: f64 = 0.0295;
 const SHOULDER_INSIDE_ACROMION: f64 = 0.020;
 const HEEL_BEHIND_ANKLE: f64 = 0.195;
 const FOOT_AXIS_HEIGHT: f64 = 0.35;
-const MET1_FROM_HEEL: f64 = 0.72;
+pub(super) const MET1_FROM_HEEL: f64 = 0.72;
 const MET5_FROM_HEEL: f64 = 0.635;
 const MET_OFFSET: f64 = 0.4;
 const TOPPLING_MARGIN: f64 = 10.0;
@@ -194,33 +209,121 @@ struct Layout {
     /// Named points in S: (name, segment, position).
     sites: Vec<(String, String, Vector3<f64>)>,
     pelvis_height: f64,
+    /// The vertex's height in S.
+    stature: f64,
+}
+
+fn table_of(sex: Sex) -> &'static DeLeva {
+    match sex {
+        Sex::Male => &deleva::MALE,
+        Sex::Female => &deleva::FEMALE,
+    }
+}
+
+/// The segment lengths of the body of stature `height` (m) scaled by height
+/// alone, all `Some` (m): de Leva's thigh, shank, foot, upper arm and
+/// forearm; Drillis & Contini's ankle height; the hip joint centres 0.0955 H
+/// apart; the heel 19.5 % of the foot behind the ankle; the trunk (mid-hip
+/// to C7) of de Leva's three trunk segments after the common factor that
+/// puts the vertex at the stature (see the module notes). These are the
+/// values [`HumanOptions::lengths`] overrides, and the centres of the
+/// ranges it accepts.
+pub fn table_lengths(height: f64, sex: Sex) -> SegmentLengths {
+    let t = table_of(sex);
+    let h = height;
+    let scale = h / (t.stature_mm / 1000.0);
+    let len = |p: &SegmentParameters| p.length_mm / 1000.0 * scale;
+    let ankle_h = dc::ANKLE_HEIGHT * h;
+    let hip_h = ankle_h + len(&t.shank) + len(&t.thigh);
+    let axial_raw = len(&t.lower_trunk) + len(&t.middle_trunk) + len(&t.upper_trunk) + len(&t.head);
+    let k_axial = (h - hip_h) / axial_raw;
+    let foot = len(&t.foot);
+    SegmentLengths {
+        thigh: Some(len(&t.thigh)),
+        shank: Some(len(&t.shank)),
+        foot: Some(foot),
+        ankle_height: Some(ankle_h),
+        hip_separation: Some(2.0 * HIP_HALF_SEPARATION * h),
+        heel_behind_ankle: Some(HEEL_BEHIND_ANKLE * foot),
+        trunk: Some((len(&t.lower_trunk) + len(&t.middle_trunk) + len(&t.upper_trunk)) * k_axial),
+        upper_arm: Some(len(&t.upper_arm)),
+        forearm: Some(len(&t.forearm)),
+    }
+}
+
+/// Checks each given length against 0.3–2 × its table value (and the heel
+/// against half the foot).
+fn check_lengths(o: &HumanOptions) -> Result<(), HumanError> {
+    let table = table_lengths(o.height, o.sex);
+    let foot = o.lengths.foot.or(table.foot).unwrap_or(0.0);
+    for ((field, given), (_, t)) in o.lengths.entries().into_iter().zip(table.entries()) {
+        let (Some(value), Some(t)) = (given, t) else { continue };
+        let (min, mut max) = (0.3 * t, 2.0 * t);
+        let mut extra = "";
+        if field == "heel_behind_ankle" && foot / 2.0 < max {
+            max = foot / 2.0;
+            extra = ", and at most half the foot";
+        }
+        if !(value.is_finite() && value >= min && value <= max) {
+            return Err(HumanError::Length { field, value, min, max, table: t, height: o.height, extra });
+        }
+    }
+    Ok(())
+}
+
+/// The stature (m) of the body `o` describes: its vertex's height in the
+/// standing pose. It is `o.height` for the table lengths, and differs by
+/// what the given leg and trunk lengths add or take away (see the module
+/// notes).
+pub fn standing_stature(o: &HumanOptions) -> Result<f64, HumanError> {
+    check_options(o)?;
+    Ok(layout(o).stature)
+}
+
+fn check_options(o: &HumanOptions) -> Result<(), HumanError> {
+    if !(o.height >= 0.5 && o.height <= 2.6) {
+        return Err(HumanError::Height(o.height));
+    }
+    if !(o.mass >= 5.0 && o.mass <= 400.0) {
+        return Err(HumanError::Mass(o.mass));
+    }
+    if !(o.tissue_stiffness.is_finite() && o.tissue_stiffness > 0.0) {
+        return Err(HumanError::TissueStiffness(o.tissue_stiffness));
+    }
+    check_lengths(o)
 }
 
 /// Lays out the body in S.
 fn layout(o: &HumanOptions) -> Layout {
-    let t: &DeLeva = match o.sex {
-        Sex::Male => &deleva::MALE,
-        Sex::Female => &deleva::FEMALE,
-    };
+    let t: &DeLeva = table_of(o.sex);
     let h = o.height;
+    let given = &o.lengths;
     let scale = h / (t.stature_mm / 1000.0);
     let len = |p: &SegmentParameters| p.length_mm / 1000.0 * scale;
     let mass_of = |p: &SegmentParameters| o.mass * p.mass_percent / t.total_mass_percent();
     let z = Vector3::z();
     let up = |v: f64| z * v;
 
-    // heights on the axis through the mid-hip point
-    let ankle_h = dc::ANKLE_HEIGHT * h;
-    let (l_shank, l_thigh) = (len(&t.shank), len(&t.thigh));
+    // heights on the axis through the mid-hip point; the table's (…0) fix
+    // the trunk and head, the given lengths replace the legs' and trunk's
+    // (every shift below is exactly zero when nothing is given)
+    let ankle_h0 = dc::ANKLE_HEIGHT * h;
+    let (l_shank0, l_thigh0) = (len(&t.shank), len(&t.thigh));
+    let hip_h0 = ankle_h0 + l_shank0 + l_thigh0;
+    let ankle_h = given.ankle_height.unwrap_or(ankle_h0);
+    let l_shank = given.shank.unwrap_or(l_shank0);
+    let l_thigh = given.thigh.unwrap_or(l_thigh0);
     let hip_h = ankle_h + l_shank + l_thigh;
     let axial_raw = len(&t.lower_trunk) + len(&t.middle_trunk) + len(&t.upper_trunk) + len(&t.head);
-    let k_axial = (h - hip_h) / axial_raw;
-    let (l_lpt, l_mpt, l_upt, l_head_neck) = (
+    let k_axial = (h - hip_h0) / axial_raw;
+    let (l_lpt0, l_mpt0, l_upt0, l_head_neck) = (
         len(&t.lower_trunk) * k_axial,
         len(&t.middle_trunk) * k_axial,
         len(&t.upper_trunk) * k_axial,
         len(&t.head) * k_axial,
     );
+    let k_trunk = given.trunk.map_or(1.0, |l| l / (l_lpt0 + l_mpt0 + l_upt0));
+    let (l_lpt, l_mpt, l_upt) = (l_lpt0 * k_trunk, l_mpt0 * k_trunk, l_upt0 * k_trunk);
     let l_neck = (t.head.length_mm - t.head_to_gonion.length_mm) / 1000.0 * scale * k_axial;
     let midh = up(hip_h);
     let omph = midh + up(l_lpt);
@@ -282,11 +385,18 @@ fn layout(o: &HumanOptions) -> Layout {
         semi_axes: Vector3::new(a_hn, b_hn, (vert - gonion).norm() / 2.0),
     });
 
-    // arms, hanging, palms forward
+    // arms, hanging, palms forward; the shoulders ride on the trunk, at
+    // their table height's fraction of it above the mid-hip point
     let shoulder_y = (dc::SHOULDER_WIDTH / 2.0 - SHOULDER_INSIDE_ACROMION) * h;
-    let shoulder_z = (dc::SHOULDER_HEIGHT - SHOULDER_BELOW_ACROMION) * h;
-    let (l_ua, l_fa, l_hand) = (len(&t.upper_arm), len(&t.forearm), len(&t.hand));
-    let hip_y = HIP_HALF_SEPARATION * h;
+    let shoulder_z0 = (dc::SHOULDER_HEIGHT - SHOULDER_BELOW_ACROMION) * h;
+    let shoulder_shift = (hip_h - hip_h0) + (shoulder_z0 - hip_h0) * (k_trunk - 1.0);
+    let shoulder_z = shoulder_z0 + shoulder_shift;
+    let (l_ua, l_fa, l_hand) = (
+        given.upper_arm.unwrap_or_else(|| len(&t.upper_arm)),
+        given.forearm.unwrap_or_else(|| len(&t.forearm)),
+        len(&t.hand),
+    );
+    let hip_y = given.hip_separation.map_or(HIP_HALF_SEPARATION * h, |s| s / 2.0);
     let sides: [(&str, f64); 2] = [("r", -1.0), ("l", 1.0)];
     let name = |base: &str, side: &str| format!("{base}_{side}");
     for (side, sign) in sides {
@@ -303,13 +413,14 @@ fn layout(o: &HumanOptions) -> Layout {
         }
     }
     // legs and feet
-    let l_foot = len(&t.foot);
+    let l_foot = given.foot.unwrap_or_else(|| len(&t.foot));
+    let heel_behind = given.heel_behind_ankle.unwrap_or(HEEL_BEHIND_ANKLE * l_foot);
     let foot_axis = FOOT_AXIS_HEIGHT * ankle_h;
     for (side, sign) in sides {
         let hjc = Vector3::new(0.0, sign * hip_y, hip_h);
         let kjc = hjc - up(l_thigh);
         let ajc = kjc - up(l_shank);
-        let heel = Vector3::new(-HEEL_BEHIND_ANKLE * l_foot, sign * hip_y, foot_axis);
+        let heel = Vector3::new(-heel_behind, sign * hip_y, foot_axis);
         let toe = heel + Vector3::x() * l_foot;
         for (names, p, proximal, distal) in [
             ([name("thigh", side), "pelvis".into(), name("hip", side)], &t.thigh, hjc, kjc),
@@ -331,18 +442,29 @@ fn layout(o: &HumanOptions) -> Layout {
     let ratio = (o.mass - rest) / last.mass;
     last.mass *= ratio;
     last.moments *= ratio;
-    let sites = landmarks(h, &segments, l_foot, [cerv, xyph, vert], l_hand);
-    Layout { segments, sites, pelvis_height: hip_h }
+    let feet = Feet { length: l_foot, heel_behind };
+    let sites = landmarks(h, &segments, feet, [cerv, xyph, vert], l_hand, shoulder_shift);
+    Layout { segments, sites, pelvis_height: hip_h, stature: vert.z }
 }
 
-/// Contact points and markers, in S.
+/// The foot's length and the heel's distance behind the ankle, m.
+#[derive(Clone, Copy)]
+struct Feet {
+    length: f64,
+    heel_behind: f64,
+}
+
+/// Contact points and markers, in S; `shoulder_shift` is how far the
+/// shoulders moved up from their table height.
 fn landmarks(
     h: f64,
     segments: &[Segment],
-    l_foot: f64,
+    feet: Feet,
     [cerv, xyph, vert]: [Vector3<f64>; 3],
     l_hand: f64,
+    shoulder_shift: f64,
 ) -> Vec<(String, String, Vector3<f64>)> {
+    let l_foot = feet.length;
     let seg = |n: &str| segments.iter().find(|s| s.name == n);
     let mut out: Vec<(String, String, Vector3<f64>)> = vec![];
     let v = Vector3::new;
@@ -382,7 +504,8 @@ fn landmarks(
         };
         let lat = |d: f64| v(0.0, sign * d, 0.0);
         // arm
-        add(format!("{side}SHO"), "upper_torso", v(0.0, sign * dc::SHOULDER_WIDTH / 2.0 * h, dc::SHOULDER_HEIGHT * h));
+        let acromion_z = dc::SHOULDER_HEIGHT * h + shoulder_shift;
+        add(format!("{side}SHO"), "upper_torso", v(0.0, sign * dc::SHOULDER_WIDTH / 2.0 * h, acromion_z));
         let ejc = sfa.origin;
         let wjc = sh.origin;
         add(format!("{side}UPA"), ua, sua.origin + (ejc - sua.origin) * 0.33 + lat(sua.semi_axes.x));
@@ -405,7 +528,7 @@ fn landmarks(
         add(format!("{side}ANK"), calf, ajc + lat(0.020 * h));
         add(format!("TAM_{s}"), calf, ajc - lat(0.018 * h));
         // foot: the axis passes below the ankle; medial is towards the midline
-        let heel_x = ajc.x - HEEL_BEHIND_ANKLE * l_foot;
+        let heel_x = ajc.x - feet.heel_behind;
         let y = ajc.y;
         let medial = -sign;
         let marker_h = 0.02 * h;
@@ -434,17 +557,12 @@ fn subtree(segments: &[Segment], names: &[&str], pivot: &Vector3<f64>) -> (f64, 
     (m, if m > 0.0 { c / m } else { *pivot }, i)
 }
 
-/// Builds the human model.
+/// Builds the human model: scaled by `o.height` and `o.mass`, with the
+/// subject's own segment lengths where `o.lengths` gives them (see the
+/// module notes). Errors name the implausible height, mass, stiffness or
+/// length.
 pub fn human(o: &HumanOptions) -> Result<Model, HumanError> {
-    if !(o.height >= 0.5 && o.height <= 2.6) {
-        return Err(HumanError::Height(o.height));
-    }
-    if !(o.mass >= 5.0 && o.mass <= 400.0) {
-        return Err(HumanError::Mass(o.mass));
-    }
-    if !(o.tissue_stiffness.is_finite() && o.tissue_stiffness > 0.0) {
-        return Err(HumanError::TissueStiffness(o.tissue_stiffness));
-    }
+    check_options(o)?;
     let lay = layout(o);
     let segs = &lay.segments;
     let by_name = |n: &str| segs.iter().find(|s| s.name == n);
@@ -467,13 +585,14 @@ pub fn human(o: &HumanOptions) -> Result<Model, HumanError> {
         }
     };
     let mut b = ModelBuilder::new(format!(
-        "human_{}_{}m_{}kg",
+        "human_{}_{}m_{}kg{}",
         match o.sex {
             Sex::Male => "male",
             Sex::Female => "female",
         },
         o.height,
-        o.mass
+        o.mass,
+        if o.lengths.is_empty() { "" } else { "_scaled" }
     ));
     let three_dof = || match o.three_dof {
         ThreeDof::Quaternion => JointType::Spherical,

@@ -13,13 +13,30 @@
 //!
 //! - `deleva`: the anthropometric tables, as data with their citation;
 //! - `limits`: the joint limits of Tables 2–3 and the elbow;
-//! - `body`: the segments, joints, springs, sites, shapes and pose.
+//! - `body`: the segments, joints, springs, sites, shapes and pose;
+//! - [`scaling`]: the subject's own segment lengths ([`SegmentLengths`],
+//!   set in [`HumanOptions::lengths`]), taken from an OpenSim model or a
+//!   static marker trial.
+//!
+//! ```
+//! use humdyn::human::{human, standing_stature, HumanOptions, SegmentLengths, Sex};
+//! let mut o = HumanOptions::new(1.80, 72.6, Sex::Male);
+//! o.lengths = SegmentLengths { thigh: Some(0.454), shank: Some(0.425), ..Default::default() };
+//! let model = human(&o).unwrap();
+//! let knee = model.joint_placements()[model.body_index("calf_r").unwrap()].trans;
+//! assert!((knee.norm() - 0.454).abs() < 1e-12);
+//! // the trunk and head keep their lengths: the legs, 12.7 mm shorter than
+//! // de Leva's for 1.80 m, lower the vertex as much
+//! assert!((standing_stature(&o).unwrap() - 1.7873).abs() < 1e-4);
+//! ```
 
 mod body;
 pub mod deleva;
 pub mod limits;
+pub mod scaling;
 
-pub use body::{HUMAN_BODIES, human};
+pub use body::{HUMAN_BODIES, human, standing_stature, table_lengths};
+pub use scaling::SegmentLengths;
 
 /// The person's sex, which selects de Leva's male or female table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,6 +102,10 @@ pub struct HumanOptions {
     /// defaults of [`human`]); the damping follows as its square root, so
     /// the damping ratio stays. Large factors make the equations stiff.
     pub tissue_stiffness: f64,
+    /// The subject's own segment lengths, where known (m); each `None`
+    /// keeps the table value ([`table_lengths`]). The default, all `None`,
+    /// is the model scaled by height alone.
+    pub lengths: SegmentLengths,
 }
 
 impl HumanOptions {
@@ -100,6 +121,7 @@ impl HumanOptions {
             revolute_elbows: false,
             three_dof: ThreeDof::Quaternion,
             tissue_stiffness: 1.0,
+            lengths: SegmentLengths::default(),
         }
     }
 
@@ -135,6 +157,29 @@ pub enum HumanError {
     /// The soft-tissue stiffness factor is not a positive number.
     #[error("the soft-tissue stiffness factor must be a positive number, got {0}")]
     TissueStiffness(f64),
+    /// A segment length of [`HumanOptions::lengths`] is not a plausible
+    /// length for this stature: it must lie between 0.3 and 2 times the
+    /// table value ([`table_lengths`]), and `heel_behind_ankle` at most half
+    /// the foot.
+    #[error(
+        "lengths.{field} must be between {min:.4} and {max:.4} m for a {height} m body (0.3 to 2 times the table value {table:.4} m{extra}), got {value} m"
+    )]
+    Length {
+        /// The field of [`SegmentLengths`].
+        field: &'static str,
+        /// The value given, m.
+        value: f64,
+        /// The accepted range, m.
+        min: f64,
+        /// The accepted range, m.
+        max: f64,
+        /// The table value for this height and sex, m.
+        table: f64,
+        /// The stature, m.
+        height: f64,
+        /// A further bound, if any (`, at most half the foot`).
+        extra: &'static str,
+    },
     /// The model builder refused the body (a bug if it happens).
     #[error(transparent)]
     Build(#[from] crate::model::BuildError),

@@ -53,6 +53,9 @@ pub struct HumanMap {
     root_v: usize,
     rest_rotation: Matrix3<f64>,
     hip_offset: Vector3<f64>,
+    /// Per motion column, an angle added before the map (rad, OpenSim's
+    /// sign).
+    angle_offsets: Vec<f64>,
     reported: Vec<Reported>,
     /// Motion columns the map ignores.
     pub ignored: Vec<String>,
@@ -68,8 +71,15 @@ impl HumanMap {
     /// Euler-angle three-dof joints and a rigid spine: `waist`, `hip_s`
     /// Euler X–Y–Z, `knee_s`, `ankle_s` revolute, a free root), with
     /// `hip_offset` the mid-point of the hip joint centres in OpenSim's
-    /// pelvis frame (m). Angles in the motion must already be radians.
-    pub fn new(model: &Model, names: &[String], hip_offset: Vector3<f64>) -> Result<Self, String> {
+    /// pelvis frame (m), and `angle_offsets` angles added to named OpenSim
+    /// coordinates before the map (rad; see [`sagittal_offsets`]). Angles in
+    /// the motion must already be radians.
+    pub fn new(
+        model: &Model,
+        names: &[String],
+        hip_offset: Vector3<f64>,
+        angle_offsets: &[(String, f64)],
+    ) -> Result<Self, String> {
         let rest = model
             .pose("standing")
             .map(<[f64]>::to_vec)
@@ -97,7 +107,8 @@ impl HumanMap {
         let mut reported = vec![];
         let mut ignored = vec![];
         for n in names {
-            let side = |s: &'static str| n.strip_suffix(s).map(|base| (base, if s == "_r" { 1.0 } else { -1.0 }, &s[1..]));
+            let side =
+                |s: &'static str| n.strip_suffix(s).map(|base| (base, if s == "_r" { 1.0 } else { -1.0 }, &s[1..]));
             let d = match n.as_str() {
                 "pelvis_tilt" => Some(Drive::PelvisRotation(0)),
                 "pelvis_list" => Some(Drive::PelvisRotation(1)),
@@ -129,7 +140,9 @@ impl HumanMap {
                 }
             }
         }
-        Ok(Self { drives, rest, root_q, root_v, rest_rotation, hip_offset, reported, ignored })
+        let angle_offsets =
+            names.iter().map(|n| angle_offsets.iter().find(|(m, _)| m == n).map_or(0.0, |(_, a)| *a)).collect();
+        Ok(Self { drives, rest, root_q, root_v, rest_rotation, hip_offset, angle_offsets, reported, ignored })
     }
 
     /// Fills `q`, `v` (and `a` when given) from the motion coordinates.
@@ -144,7 +157,7 @@ impl HumanMap {
         for (k, d) in self.drives.iter().enumerate() {
             match *d {
                 Drive::Joint(iq, iv, s) => {
-                    q[iq] = s * qm[k];
+                    q[iq] = s * (qm[k] + self.angle_offsets[k]);
                     v[iv] = s * qdm[k];
                     a[iv] = s * qddm[k];
                 }
@@ -254,4 +267,23 @@ pub fn human_body_of(model: &Model, osim_body: &str) -> Option<usize> {
         _ => return None,
     };
     model.body_index(&name)
+}
+
+/// The sagittal angle offsets that put the human's knees and ankles where
+/// an OpenSim model has them: the human's thigh runs from hip to knee
+/// centre, OpenSim's femur frame need not (gait models place the knee a few
+/// millimetres behind the femur's axis). With `α` the angle of the
+/// hip–knee line from the femur's −y axis towards +x (at knee angle 0),
+/// the human's hip flexion is `hip_flexion + α` and its knee angle
+/// `knee_angle − α`, so that thigh and shank point where OpenSim's do.
+/// `knee_in_femur` gives, per side (`r`, `l`), the knee centre in the femur
+/// frame.
+pub fn sagittal_offsets(knee_in_femur: &[(&str, Vector3<f64>)]) -> Vec<(String, f64)> {
+    let mut out = vec![];
+    for (side, k) in knee_in_femur {
+        let alpha = k.x.atan2(-k.y);
+        out.push((format!("hip_flexion_{side}"), alpha));
+        out.push((format!("knee_angle_{side}"), -alpha));
+    }
+    out
 }

@@ -31,11 +31,24 @@ pub struct AppliedForce {
     torque: Option<[CubicSpline; 3]>,
 }
 
+/// Where the loads' values come from.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// Measured data, splined.
+    Splined(Vec<AppliedForce>),
+    /// Values at each output frame (estimated loads): per frame, per force.
+    Sampled(Vec<Vec<LoadSample>>),
+}
+
 /// The loads of a trial, ready to evaluate.
 #[derive(Clone, Debug)]
 pub struct Loads {
-    /// The forces.
-    pub forces: Vec<AppliedForce>,
+    /// The forces' names (e.g. `right`, `left`).
+    pub names: Vec<String>,
+    /// The body each force acts on.
+    pub bodies: Vec<usize>,
+    /// The values.
+    pub source: Source,
     /// The ground frame's placement in the model's world (identity for an
     /// OpenSim model; the Y-up to Z-up rotation for the human model).
     pub ground: Transform<f64>,
@@ -107,14 +120,21 @@ impl Loads {
             None => "natural cubic spline interpolation, not filtered".into(),
             Some(fc) => format!("zero-lag 4th-order Butterworth at {fc} Hz, then natural cubic spline interpolation"),
         };
-        Ok(Self { forces, ground, description })
+        Ok(Self {
+            names: forces.iter().map(|f| f.name.clone()).collect(),
+            bodies: forces.iter().map(|f| f.body.0).collect(),
+            source: Source::Splined(forces),
+            ground,
+            description,
+        })
     }
 
-    /// Every force at time `t`, in world coordinates, given the bodies'
-    /// world placements (`placement(body)`), into `samples` and `wrenches`
-    /// (cleared first).
+    /// Every force at output frame `frame` (time `t`), in world
+    /// coordinates, given the bodies' world placements
+    /// (`placement(body)`), into `samples` and `wrenches` (cleared first).
     pub fn evaluate(
         &self,
+        frame: usize,
         t: f64,
         placement: &dyn Fn(usize) -> Transform<f64>,
         samples: &mut Vec<LoadSample>,
@@ -122,12 +142,22 @@ impl Loads {
     ) {
         samples.clear();
         wrenches.clear();
+        let forces = match &self.source {
+            Source::Splined(f) => f,
+            Source::Sampled(per_frame) => {
+                for (s, &b) in per_frame[frame].iter().zip(&self.bodies) {
+                    samples.push(*s);
+                    wrenches.push(ExternalWrench::world(b, s.point, s.force, s.torque));
+                }
+                return;
+            }
+        };
         let v = |s: &[CubicSpline; 3]| Vector3::new(s[0].value(t), s[1].value(t), s[2].value(t));
         let world_of = |frame: &Option<(usize, Transform<f64>)>| match frame {
             None => self.ground,
             Some((b, x)) => placement(*b) * *x,
         };
-        for f in &self.forces {
+        for f in forces {
             let xf = world_of(&f.force_frame);
             let force = xf.rot * v(&f.force);
             let torque = f.torque.as_ref().map_or(Vector3::zeros(), |s| xf.rot * v(s));

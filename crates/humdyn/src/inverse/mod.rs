@@ -11,6 +11,7 @@
 //! - [`loads`]: force plates and other external loads over time;
 //! - this file: the frame loop ([`solve`]) and its outputs ([`Solution`]).
 
+pub mod estimate;
 pub mod human;
 pub mod loads;
 pub mod signal;
@@ -201,7 +202,7 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
         match p.loads {
             Some(l) => {
                 let placements = data.placements().to_vec();
-                l.evaluate(t, &|b| placements[b], &mut samples, &mut wrenches);
+                l.evaluate(fr, t, &|b| placements[b], &mut samples, &mut wrenches);
             }
             None => {
                 samples.clear();
@@ -305,10 +306,10 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
         with_header("Joint reaction wrenches (N, N·m; world axes, about each joint centre)", labels, reactions);
     let mut labels = vec!["time".to_string()];
     if let Some(l) = p.loads {
-        for f in &l.forces {
+        for f in &l.names {
             for part in ["force", "point", "torque"] {
                 for ax in ["x", "y", "z"] {
-                    labels.push(format!("{}_{part}_{ax}", f.name));
+                    labels.push(format!("{f}_{part}_{ax}"));
                 }
             }
         }

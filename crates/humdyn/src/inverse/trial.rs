@@ -75,6 +75,7 @@ pub fn osim_trial(
         plates,
         &|b| osim.body_transform(b),
         Transform::identity(),
+        None,
         filter,
         header,
         progress,
@@ -92,6 +93,7 @@ pub(crate) fn run(
     plates: Option<&Plates>,
     lookup: &super::loads::BodyLookup,
     ground: Transform<f64>,
+    estimate: Option<&super::estimate::EstimateSettings>,
     filter: Filter,
     mut header: Vec<String>,
     progress: Option<&dyn Fn(usize, usize)>,
@@ -99,7 +101,11 @@ pub(crate) fn run(
     let times = motion.times();
     let (start, end) = (times[0], times[times.len() - 1]);
     let diff = differentiate(&times, cols, filter, start, end)?;
-    let loads = plates.map(|p| Loads::new(p.loads, p.table, lookup, ground, p.lowpass)).transpose()?;
+    let loads = match (plates, estimate) {
+        (Some(p), _) => Some(Loads::new(p.loads, p.table, lookup, ground, p.lowpass)?),
+        (None, Some(e)) => Some(super::estimate::estimate(model, &diff, map, e)?.0),
+        (None, None) => None,
+    };
     header.push(format!("humdyn_coordinate_filter={}", filter.describe()));
     if let Some(l) = &loads {
         header.push(format!("humdyn_external_loads={}", l.description));
@@ -113,6 +119,19 @@ pub(crate) fn run(
 /// frame (Delp et al. 1990; the generic model stands 1.80 m): scaled by
 /// stature when no subject model gives it, m.
 pub const GENERIC_HIP_OFFSET: [f64; 2] = [-0.0707, -0.0661];
+
+/// The angle of gait2392's knee centre from its femur's axis at knee angle
+/// 0 (its knee translation splines at 0, after Yamaguchi & Zajac 1989; the
+/// splines scale with the segment, so the angle does not): the knee sits
+/// behind the femur's −y axis by this angle (rad), for
+/// [`super::human::sagittal_offsets`] when no subject model gives it.
+pub const GENERIC_KNEE_ANGLE: f64 = -0.011_368;
+
+/// The generic sagittal offsets ([`GENERIC_KNEE_ANGLE`] on both sides).
+pub fn generic_offsets() -> Vec<(String, f64)> {
+    let k = nalgebra::Vector3::new(GENERIC_KNEE_ANGLE.tan(), -1.0, 0.0);
+    super::human::sagittal_offsets(&[("r", k), ("l", k)])
+}
 
 /// The mid-point of an OpenSim model's hip joint centres (`femur_r`,
 /// `femur_l` joints) in its pelvis frame, if it has them.
@@ -129,13 +148,65 @@ pub fn osim_hip_offset(osim: &OsimImport) -> Option<nalgebra::Vector3<f64>> {
     Some(sum / 2.0)
 }
 
+/// How the human body is fitted to OpenSim's coordinates: the mid-hip
+/// point in OpenSim's pelvis frame (m) and the sagittal angle offsets
+/// ([`super::human::sagittal_offsets`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HumanFit {
+    /// The mid-point of the hip joint centres in OpenSim's pelvis frame, m.
+    pub hip_offset: nalgebra::Vector3<f64>,
+    /// Angles added to named OpenSim coordinates (rad).
+    pub angle_offsets: Vec<(String, f64)>,
+}
+
+impl HumanFit {
+    /// The generic fit for a stature `height` (m): gait2392's hip centres
+    /// scaled by `height / 1.80 m` and its knee angle.
+    pub fn generic(height: f64) -> Self {
+        let k = height / 1.80;
+        Self {
+            hip_offset: nalgebra::Vector3::new(GENERIC_HIP_OFFSET[0] * k, GENERIC_HIP_OFFSET[1] * k, 0.0),
+            angle_offsets: generic_offsets(),
+        }
+    }
+
+    /// The fit to a subject's OpenSim model: its hip centres and knees.
+    pub fn subject(osim: &OsimImport) -> Option<Self> {
+        Some(Self {
+            hip_offset: osim_hip_offset(osim)?,
+            angle_offsets: super::human::sagittal_offsets(&osim_knees(osim)),
+        })
+    }
+}
+
+/// The knee centres of an OpenSim gait model in its femur frames at knee
+/// angle 0 (`femur_s` → `tibia_s`), for [`super::human::sagittal_offsets`].
+pub fn osim_knees(osim: &OsimImport) -> Vec<(&'static str, nalgebra::Vector3<f64>)> {
+    let m = &osim.model;
+    let mut out = vec![];
+    for s in ["r", "l"] {
+        let (Some(t), Some((_, femur))) =
+            (m.body_index(&format!("tibia_{s}")), osim.body_transform(&format!("femur_{s}")))
+        else {
+            continue;
+        };
+        let j = m.joint(t);
+        let mut q0 = vec![0.0; j.kind().nq()];
+        j.kind().neutral(&mut q0);
+        let x = m.joint_placements()[t] * j.kind().transform(&q0);
+        out.push((s, femur.inverse().act_point(&x.trans)));
+    }
+    out
+}
+
 /// Inverse dynamics of an OpenSim gait coordinate file on the humdyn human
 /// body `model` (Euler joints, rigid spine), through the joint map of
 /// [`super::human`], with `hip_offset` the mid-hip point in OpenSim's pelvis
-/// frame. Force-plate bodies are mapped to the human's segments.
+/// frame. Force-plate bodies are mapped to the human's segments; without
+/// plates the ground reactions are estimated ([`super::estimate`]).
 pub fn human_trial(
     model: &Model,
-    hip_offset: nalgebra::Vector3<f64>,
+    fit: &HumanFit,
     motion: &Table,
     plates: Option<&Plates>,
     filter: Filter,
@@ -143,7 +214,8 @@ pub fn human_trial(
     progress: Option<&dyn Fn(usize, usize)>,
 ) -> Result<(Solution, Vec<String>), InverseError> {
     let (names, cols) = motion_columns(motion, &|n| Some(!matches!(n, "pelvis_tx" | "pelvis_ty" | "pelvis_tz")))?;
-    let map = super::human::HumanMap::new(model, &names, hip_offset).map_err(InverseError::Motion)?;
+    let map =
+        super::human::HumanMap::new(model, &names, fit.hip_offset, &fit.angle_offsets).map_err(InverseError::Motion)?;
     if map.reported().is_empty() {
         return Err(InverseError::Motion(format!(
             "none of the motion's columns ({}) is an OpenSim gait coordinate the human model replays",
@@ -152,6 +224,11 @@ pub fn human_trial(
     }
     let ground = Transform::from_rotation(super::human::ground_to_world());
     let lookup = |b: &str| super::human::human_body_of(model, b).map(|i| (i, Transform::identity()));
-    let sol = run(model, motion, &names, &cols, &map, plates, &lookup, ground, filter, header, progress)?;
+    let estimate = match plates {
+        Some(_) => None,
+        None => Some(super::estimate::EstimateSettings::human(model)?),
+    };
+    let sol =
+        run(model, motion, &names, &cols, &map, plates, &lookup, ground, estimate.as_ref(), filter, header, progress)?;
     Ok((sol, map.ignored.clone()))
 }

@@ -17,6 +17,7 @@ pub mod load;
 pub mod loads;
 pub mod model_file;
 pub mod osim;
+pub mod retarget;
 pub mod scenario;
 pub mod stl;
 pub mod sto;

@@ -183,14 +183,21 @@ const FUNCTION_TAGS: [&str; 6] =
 /// The function element of a TransformAxis, coupler or multiplier: a child
 /// with a function tag, or a `<function>` element holding one.
 fn function_child<'a, 'i>(node: &Node<'a, 'i>) -> Option<Node<'a, 'i>> {
-    let direct = node.children().find(|c| c.is_element() && FUNCTION_TAGS.contains(&c.tag_name().name()));
-    direct.or_else(|| {
-        node.children()
-            .filter(|c| {
-                c.is_element() && (c.tag_name().name() == "function" || c.tag_name().name().ends_with("_function"))
+    let elements = || node.children().filter(|c| c.is_element());
+    let direct = elements().find(|c| FUNCTION_TAGS.contains(&c.tag_name().name()));
+    direct
+        .or_else(|| {
+            elements()
+                .filter(|c| c.tag_name().name() == "function" || c.tag_name().name().ends_with("_function"))
+                .find_map(|f| f.children().find(|c| c.is_element()))
+        })
+        // an unknown function type: returned so that it is reported by name
+        .or_else(|| {
+            elements().find(|c| {
+                let t = c.tag_name().name();
+                t.ends_with("Function") || t.ends_with("Spline")
             })
-            .find_map(|f| f.children().find(|c| c.is_element()))
-    })
+        })
 }
 
 fn function(node: &Node) -> Result<AxisFunction, ImportError> {

@@ -584,7 +584,7 @@ fn body(b: &BodySpec, base: &Path) -> Result<Model, ResolveError> {
                     crate::human::HumanError::Height(_) => "body.human.height",
                     crate::human::HumanError::Mass(_) => "body.human.mass",
                     crate::human::HumanError::TissueStiffness(_) => "body.human.tissue_stiffness",
-                    crate::human::HumanError::Build(_) => "body.human",
+                    crate::human::HumanError::Build(_) | crate::human::HumanError::Length { .. } => "body.human",
                 };
                 bad(key, e.to_string()).into()
             })

@@ -125,6 +125,7 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
                 };
                 match k.to_ascii_lowercase().as_str() {
                     "nrows" | "datarows" => n_rows = Some((count(v)?, line)),
+                    "version" => {}
                     "ncolumns" | "datacolumns" => n_columns = Some((count(v)?, line)),
                     "indegrees" => {
                         in_degrees = Some(match v.to_ascii_lowercase().as_str() {

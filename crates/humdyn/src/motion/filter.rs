@@ -19,12 +19,17 @@
 //! **Forward-backward.** [`filtfilt`] runs the filter forward, then
 //! backward over the reversed output: zero phase lag, gain |H|² (the
 //! effective order doubles and the −3 dB point falls below the design
-//! cutoff, at |H|² = 1/2 ⇔ tan(πf/f_s) = W (√2 − 1)^{1/(2N)}). The signal
+//! cutoff, at |H|² = 1/√2 ⇔ tan(πf/f_s) = W (√2 − 1)^{1/(2N)}). The signal
 //! is first extended at each end by odd padding ([`pad_odd`], reflected and
-//! negated) of 3 (N + 1) samples, at most one less than the signal's length;
-//! each pass starts every section in the steady state of its first
-//! (padded) sample, so that a constant comes out constant and a ramp very
-//! nearly a ramp. [`butterworth_zero_phase`] with `correct_cutoff` applies
+//! negated) long enough for the filter's slowest transient to decay to
+//! 1e-6 (⌈ln 10⁻⁶ / ln r⌉ samples for the largest pole radius r, at least
+//! 3 (N + 1), at most one less than the signal's length: 61 samples for a
+//! 4th-order 6 Hz filter at 60 Hz, 958 at 1000 Hz); each pass starts every
+//! section in the steady state of its first (padded) sample, so that a
+//! constant comes out constant and a ramp very nearly a ramp (the start
+//! error of a ramp, its slope times the group delay, has decayed by 10⁶
+//! when the padding ends). [`filtfilt_padded`] takes another length (3 (N + 1)
+//! is SciPy's default). [`butterworth_zero_phase`] with `correct_cutoff` applies
 //! Winter's correction C = (2^{1/n_passes} − 1)^{1/(2N)}, n_passes = 2,
 //! to the pre-warped cutoff (W/C), which puts the two-pass −3 dB point
 //! exactly at the requested cutoff (dividing the cutoff in hertz by C, as
@@ -57,6 +62,18 @@ impl Section {
     /// The gain at zero frequency, (b0 + b1 + b2)/(1 + a1 + a2).
     pub fn dc_gain(&self) -> f64 {
         (self.b[0] + self.b[1] + self.b[2]) / (1.0 + self.a[0] + self.a[1])
+    }
+
+    /// The largest modulus of the section's poles (roots of z² + a1 z + a2).
+    pub fn pole_radius(&self) -> f64 {
+        let [a1, a2] = self.a;
+        let disc = a1 * a1 - 4.0 * a2;
+        if disc < 0.0 {
+            a2.sqrt()
+        } else {
+            let r = disc.sqrt();
+            (0.5 * (-a1 + r)).abs().max((0.5 * (-a1 - r)).abs())
+        }
     }
 
     /// |H(e^{iω})| at the normalised angular frequency ω (rad/sample).
@@ -122,10 +139,20 @@ impl SosFilter {
         self.sections.iter().map(|s| s.dc_gain()).product()
     }
 
-    /// The padding [`filtfilt`] uses: 3 (N + 1) samples, fewer if the
-    /// signal has no more than that (`len − 1`).
+    /// The number of samples over which the filter's slowest transient
+    /// decays to 1e-6 of its start: ⌈ln 10⁻⁶ / ln r⌉ for the largest pole
+    /// radius r, and at least 3 (N + 1).
+    pub fn transient_len(&self) -> usize {
+        let r = self.sections.iter().map(Section::pole_radius).fold(0.0, f64::max);
+        let n = if r > 0.0 && r < 1.0 { (1e-6f64.ln() / r.ln()).ceil() } else { 0.0 };
+        // a pole radius within 1e-9 of 1 would ask for ~1e10 samples; the signal's length caps it anyway
+        (n.min(1e9) as usize).max(3 * (self.order + 1))
+    }
+
+    /// The padding [`filtfilt`] uses for a signal of `len` samples:
+    /// [`transient_len`](Self::transient_len), at most `len − 1`.
     pub fn default_pad_len(&self, len: usize) -> usize {
-        (3 * (self.order + 1)).min(len.saturating_sub(1))
+        self.transient_len().min(len.saturating_sub(1))
     }
 
     /// One causal pass with zero initial state (x and y zero before the
@@ -234,13 +261,7 @@ fn design(order: usize, cutoff_hz: f64, sample_rate_hz: f64, correct: bool) -> R
         let b0 = w2 / a0;
         sections.push(Section { b: [b0, 2.0 * b0, b0], a: [(2.0 * w2 - 2.0) / a0, (1.0 - 2.0 * zeta * w + w2) / a0] });
     }
-    Ok(SosFilter {
-        sections,
-        order,
-        cutoff_hz,
-        design_cutoff_hz: sample_rate_hz / PI * w.atan(),
-        sample_rate_hz,
-    })
+    Ok(SosFilter { sections, order, cutoff_hz, design_cutoff_hz: sample_rate_hz / PI * w.atan(), sample_rate_hz })
 }
 
 /// Zero-lag forward-backward filtering with the default padding
@@ -290,7 +311,11 @@ fn odd_extend(y: &[f64], n: usize, out: &mut Vec<f64>) {
 /// (b0, b1, b2, b3) and (a1, a2, a3).
 fn opensim_coefficients(dt: f64, cutoff_hz: f64, signal: &[f64]) -> Result<([f64; 4], [f64; 3]), MotionError> {
     if !(dt.is_finite() && dt > 0.0) {
-        return Err(MotionError::OutOfRange { argument: "dt", value: dt, expected: "a finite positive step, s".into() });
+        return Err(MotionError::OutOfRange {
+            argument: "dt",
+            value: dt,
+            expected: "a finite positive step, s".into(),
+        });
     }
     if !(cutoff_hz > 0.0 && cutoff_hz < 0.5 / dt) {
         return Err(MotionError::OutOfRange {
@@ -328,7 +353,8 @@ fn opensim_pass(b: &[f64; 4], a: &[f64; 3], x: &[f64]) -> Vec<f64> {
     y[1] = b0 * x[1] + b1 * x[0] - a1 * y[0];
     y[2] = b0 * x[2] + b1 * x[1] + b2 * x[0] - a1 * y[1] - a2 * y[0];
     for i in 3..x.len() {
-        y[i] = b0 * x[i] + b1 * x[i - 1] + b2 * x[i - 2] + b3 * x[i - 3] - a1 * y[i - 1] - a2 * y[i - 2] - a3 * y[i - 3];
+        y[i] =
+            b0 * x[i] + b1 * x[i - 1] + b2 * x[i - 2] + b3 * x[i - 3] - a1 * y[i - 1] - a2 * y[i - 2] - a3 * y[i - 3];
     }
     y
 }

@@ -15,15 +15,15 @@
 //! (percent of cycle, degrees; the `*_LANDMARKS` tables) placed within the
 //! normative sagittal ranges (Winter, *The Biomechanics and Motor Control
 //! of Human Gait*, 1991; Perry, *Gait Analysis*, 1992) — hip about +30° at
-//! heel strike, about −10° at 50 %, about +32° in late swing; knee about 5°
-//! at heel strike, a loading peak near 18° at 15 %, about 5° at mid-stance,
-//! a swing peak near 60° at 70 %; ankle 0° at heel strike, about −5° at 8 %,
-//! about +10° at 45 %, about −17° at toe-off (62 %). They are ranges, not a
+//! heel strike, about −10° at 52 %, about +32° in late swing; knee about 5°
+//! at heel strike, a loading peak near 18° at 15 %, about 5° at 40 %, a
+//! swing peak near 60° at 72 %; ankle 0° at heel strike, about −5° at 8 %,
+//! about +10° at 45 %, about −17.5° at toe-off (63 %). They are ranges, not a
 //! reproduction of any published table. A periodic cubic spline through
 //! the landmarks, sampled at 720 phases, is projected on its first
 //! [`HARMONICS`] Fourier harmonics (the discrete least-squares fit), so
 //! that the curves are smooth (C^∞) with analytic velocities and
-//! accelerations; they stay within about 2° of the landmarks.
+//! accelerations; they stay within 1.1° of the landmarks.
 //!
 //! **Speed.** The hip's excursion about its cycle mean and the knee's
 //! angle are scaled by s = (v / 1.3)^{1/2}, clamped to 0.7–1.2; the ankle
@@ -39,6 +39,7 @@ use super::keyframes::{KeyFrameMotion, KeyFrames};
 use super::spline::{CubicEnd, CubicSpline};
 use super::{MotionError, check_len};
 use std::f64::consts::PI;
+use std::sync::OnceLock;
 
 /// Hip flexion landmarks at about 1.3 m/s: (percent of cycle from heel
 /// strike, degrees).
@@ -293,9 +294,10 @@ impl GaitPattern {
     pub fn new(parameters: &GaitParameters) -> Result<GaitPattern, MotionError> {
         let timing = parameters.resolve()?;
         let scale = (timing.speed / REFERENCE_SPEED).sqrt().clamp(0.7, 1.2);
-        let mut hip = fit(HIP_FLEXION_LANDMARKS);
-        let mut knee = fit(KNEE_FLEXION_LANDMARKS);
-        let ankle = fit(ANKLE_DORSIFLEXION_LANDMARKS);
+        static NORMATIVE: OnceLock<[Series; 3]> = OnceLock::new();
+        let [mut hip, mut knee, ankle] = *NORMATIVE.get_or_init(|| {
+            [fit(HIP_FLEXION_LANDMARKS), fit(KNEE_FLEXION_LANDMARKS), fit(ANKLE_DORSIFLEXION_LANDMARKS)]
+        });
         for c in &mut hip[1..] {
             *c *= scale; // excursion about the mean
         }

@@ -325,7 +325,7 @@ fn periodic_moments(t: &[f64], y: &[f64]) -> Vec<f64> {
 /// let y: Vec<f64> = t.iter().map(|&t| 1.0 + 2.0 * t - 3.0 * t * t).collect();
 /// let s = QuinticSpline::new(&t, &y).unwrap();
 /// let [v, d, a] = s.eval(0.3);
-/// assert!((v - 0.73).abs() < 1e-12 && (d - 0.2).abs() < 1e-10 && (a + 6.0).abs() < 1e-8);
+/// assert!((v - 1.33).abs() < 1e-12 && (d - 0.2).abs() < 1e-10 && (a + 6.0).abs() < 1e-8);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuinticSpline {
@@ -444,16 +444,17 @@ impl QuinticSpline {
         let mut band = Band::new(2 * n, 3, 3);
         let mut rhs = vec![0.0; 2 * n];
         // adds w·σ_knot^k·y^(k) of piece j (at its left end if `coef` is *_AT_0) to `row`
-        let add_piece = |band: &mut Band, rhs: &mut [f64], row: usize, j: usize, knot: usize, coef: &[f64; 5], k: i32, w: f64| {
-            let hj = h[j];
-            let f = w * (sigma[knot] / hj).powi(k);
-            let (rl, rr) = (hj / sigma[j], hj / sigma[j + 1]);
-            band.add(row, 2 * j, coef[1] * f * rl);
-            band.add(row, 2 * j + 1, coef[2] * f * rl * rl);
-            band.add(row, 2 * j + 2, coef[3] * f * rr);
-            band.add(row, 2 * j + 3, coef[4] * f * rr * rr);
-            rhs[row] -= coef[0] * f * (y[j + 1] - y[j]);
-        };
+        let add_piece =
+            |band: &mut Band, rhs: &mut [f64], row: usize, j: usize, knot: usize, coef: &[f64; 5], k: i32, w: f64| {
+                let hj = h[j];
+                let f = w * (sigma[knot] / hj).powi(k);
+                let (rl, rr) = (hj / sigma[j], hj / sigma[j + 1]);
+                band.add(row, 2 * j, coef[1] * f * rl);
+                band.add(row, 2 * j + 1, coef[2] * f * rl * rl);
+                band.add(row, 2 * j + 2, coef[3] * f * rr);
+                band.add(row, 2 * j + 3, coef[4] * f * rr * rr);
+                rhs[row] -= coef[0] * f * (y[j + 1] - y[j]);
+            };
         // natural ends: y‴ = y⁗ = 0 at t_0 (piece 0, u = 0) and at t_{n−1} (piece n−2, u = 1)
         add_piece(&mut band, &mut rhs, 0, 0, 0, &P3_AT_0, 3, 1.0);
         add_piece(&mut band, &mut rhs, 1, 0, 0, &P4_AT_0, 4, 1.0);

@@ -1,0 +1,1 @@
+ground_force_vx 1 2 3
