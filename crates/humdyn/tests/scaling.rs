@@ -558,3 +558,100 @@ fn functional_knee_and_ankle_axes_of_a_moving_model() {
     // a movement trial gives no ankle height
     assert_eq!(k.ankle_height, None);
 }
+
+/// (kind, name, parent, child, offset in the parent, coordinate).
+type OsimJoint<'a> = (&'a str, &'a str, &'a str, &'a str, [f64; 3], Option<&'a str>);
+
+/// A small OpenSim document: `(kind, name, parent, child, offset in parent,
+/// coordinate)` joints and markers on bodies.
+fn osim_text(joints: &[OsimJoint], markers: &[(&str, &str, [f64; 3])]) -> String {
+    let v = |p: [f64; 3]| format!("{} {} {}", p[0], p[1], p[2]);
+    let mut bodies = String::new();
+    let mut js = String::new();
+    for (kind, name, parent, child, at, coordinate) in joints {
+        bodies += &format!(
+            "<Body name=\"{child}\"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>0.01 0.01 0.01 0 0 0</inertia></Body>\n"
+        );
+        let parent_path = if *parent == "ground" { "/ground".to_string() } else { format!("/bodyset/{parent}") };
+        let coords = coordinate.map_or(String::new(), |c| {
+            format!("<coordinates><Coordinate name=\"{c}\"><default_value>0</default_value></Coordinate></coordinates>")
+        });
+        js += &format!(
+            "<{kind} name=\"{name}\"><socket_parent_frame>{parent}_offset</socket_parent_frame><socket_child_frame>{child}_offset</socket_child_frame>{coords}<frames>\
+             <PhysicalOffsetFrame name=\"{parent}_offset\"><socket_parent>{parent_path}</socket_parent><translation>{}</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>\
+             <PhysicalOffsetFrame name=\"{child}_offset\"><socket_parent>/bodyset/{child}</socket_parent><translation>0 0 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>\
+             </frames></{kind}>\n",
+            v(*at)
+        );
+    }
+    let ms: String = markers
+        .iter()
+        .map(|(name, b, p)| {
+            format!(
+                "<Marker name=\"{name}\"><socket_parent_frame>/bodyset/{b}</socket_parent_frame><location>{}</location></Marker>\n",
+                v(*p)
+            )
+        })
+        .collect();
+    format!(
+        "<OpenSimDocument Version=\"40000\"><Model name=\"small\"><gravity>0 -9.80665 0</gravity>\
+         <BodySet><objects>{bodies}</objects></BodySet><JointSet><objects>{js}</objects></JointSet>\
+         <MarkerSet><objects>{ms}</objects></MarkerSet></Model></OpenSimDocument>"
+    )
+}
+
+#[test]
+fn lengths_of_an_opensim_model_with_arms_and_c7() {
+    let mut joints = vec![("WeldJoint", "ground_pelvis", "ground", "pelvis", [0.0, 0.93, 0.0], None)];
+    let mut markers = vec![("C7", "torso", [-0.09, 0.53, 0.0])];
+    let legs: Vec<(String, [String; 8])> = ["r", "l"]
+        .iter()
+        .map(|s| {
+            (
+                s.to_string(),
+                ["hip", "femur", "knee", "tibia", "ankle", "talus", "subtalar", "calcn"].map(|n| format!("{n}_{s}")),
+            )
+        })
+        .collect();
+    let arms: Vec<[String; 6]> = ["r", "l"]
+        .iter()
+        .map(|s| ["shoulder", "humerus", "elbow", "ulna", "wrist", "hand"].map(|n| format!("{n}_{s}")))
+        .collect();
+    for (s, n) in &legs {
+        let z = if s == "r" { 0.085 } else { -0.085 };
+        joints.push(("PinJoint", &n[0], "pelvis", &n[1], [-0.07, -0.07, z], Some(n[0].as_str())));
+        joints.push(("PinJoint", &n[2], &n[1], &n[3], [-0.005, -0.44, 0.0], Some(n[2].as_str())));
+        joints.push(("PinJoint", &n[4], &n[3], &n[5], [0.0, -0.42, 0.0], Some(n[4].as_str())));
+        joints.push(("WeldJoint", &n[6], &n[5], &n[7], [-0.05, -0.045, 0.0], None));
+    }
+    joints.push(("WeldJoint", "back", "pelvis", "torso", [-0.1, 0.08, 0.0], None));
+    for (k, n) in arms.iter().enumerate() {
+        let z = if k == 0 { 0.17 } else { -0.17 };
+        joints.push(("PinJoint", &n[0], "torso", &n[1], [-0.01, 0.43, z], Some(n[0].as_str())));
+        joints.push(("PinJoint", &n[2], &n[1], &n[3], [0.0, -0.29, 0.0], Some(n[2].as_str())));
+        joints.push(("PinJoint", &n[4], &n[3], &n[5], [0.01, -0.26, 0.0], Some(n[4].as_str())));
+    }
+    let osim = humdyn::io::osim::parse_str(&osim_text(&joints, &markers)).unwrap();
+    let (l, notes) = lengths_from_osim(&osim).unwrap();
+    for n in &notes {
+        println!("  {n}");
+    }
+    let close = |a: Option<f64>, b: f64, what: &str| assert!((a.unwrap() - b).abs() < 1e-12, "{what}: {a:?} vs {b}");
+    close(l.thigh, (0.005f64).hypot(0.44), "thigh");
+    close(l.shank, 0.42, "shank");
+    close(l.hip_separation, 0.17, "hips");
+    close(l.upper_arm, 0.29, "upper arm");
+    close(l.forearm, (0.01f64).hypot(0.26), "forearm");
+    // C7: pelvis origin 0.93 up; mid-hip 0.07 below it; torso 0.08 above, C7 0.53 above that
+    close(l.trunk, 0.07 + 0.08 + 0.53, "trunk");
+    // no foot markers, no toes: no foot length; the ankle above the
+    // calcaneus origin (the default pose does not stand on the ground)
+    assert_eq!(l.foot, None);
+    close(l.ankle_height, 0.045, "ankle above the lowest foot point");
+    assert!(notes.iter().any(|n| n.contains("a lower bound")));
+    markers.clear();
+    // no legs at all: an error naming the bodies looked for
+    let torso_only = osim_text(&[("WeldJoint", "back", "ground", "torso", [0.0, 1.0, 0.0], None)], &markers);
+    let e = lengths_from_osim(&humdyn::io::osim::parse_str(&torso_only).unwrap()).unwrap_err();
+    assert!(e.to_string().contains("femur_r/l"), "{e}");
+}

@@ -51,6 +51,9 @@ pub struct Args {
     /// Low-pass the force plates too, Hz (OpenSim does not; filtering them at the kinematic cutoff moves hip moments by several N·m).
     #[arg(long)]
     grf_cutoff: Option<f64>,
+    /// Compare the generalized forces with another tool's (e.g. OpenSim's inverse-dynamics .sto), column by column: comparison.json and comparison.svg.
+    #[arg(long)]
+    compare: Option<PathBuf>,
     /// The results folder.
     #[arg(short, long)]
     output: PathBuf,
@@ -169,7 +172,84 @@ pub fn run(a: &Args) -> Result<()> {
         }
     };
     bar.finish_and_clear();
-    write_outputs(a, &solution, &model_desc, mass, filter, &notes, &report)
+    let comparison = match &a.compare {
+        Some(r) => Some(compare(&solution.generalized, &sto::parse_file(r)?, r)?),
+        None => None,
+    };
+    write_outputs(a, &solution, &model_desc, mass, filter, &notes, &report)?;
+    if let Some((json, svg)) = comparison {
+        write_atomic(&a.output.join("comparison.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
+        write_atomic(&a.output.join("comparison.svg"), svg.as_bytes())?;
+        println!(
+            "compared with {}: comparison.json, comparison.svg",
+            a.compare.as_ref().map_or(String::new(), |p| p.display().to_string())
+        );
+    }
+    Ok(())
+}
+
+/// `ours` against `reference`, column by column (the reference
+/// interpolated linearly at our times): per column the largest and RMS
+/// differences, the RMS as % of the reference's range and the correlation,
+/// as JSON, and a figure of both.
+fn compare(ours: &sto::Table, reference: &sto::Table, path: &Path) -> Result<(serde_json::Value, String)> {
+    let times = ours.times();
+    let rt = reference.times();
+    let at = |col: &[f64], t: f64| -> f64 {
+        let k = rt.partition_point(|&x| x < t).clamp(1, rt.len().max(2) - 1);
+        if rt.len() < 2 {
+            return col[0];
+        }
+        let (t0, t1) = (rt[k - 1], rt[k]);
+        let w = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+        col[k - 1] * (1.0 - w) + col[k] * w
+    };
+    let mut columns = serde_json::Map::new();
+    let mut panels_data = vec![];
+    for label in &ours.labels[1..] {
+        let Some(theirs) = reference.column(label) else { continue };
+        let mine = ours.column(label).unwrap_or_default();
+        let resampled: Vec<f64> = times.iter().map(|&t| at(&theirs, t)).collect();
+        let n = mine.len() as f64;
+        let diff: Vec<f64> = mine.iter().zip(&resampled).map(|(a, b)| a - b).collect();
+        let max = diff.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        let rms = (diff.iter().map(|d| d * d).sum::<f64>() / n).sqrt();
+        let (lo, hi) = resampled.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        let (ma, mb) = (mine.iter().sum::<f64>() / n, resampled.iter().sum::<f64>() / n);
+        let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+        for (x, y) in mine.iter().zip(&resampled) {
+            sab += (x - ma) * (y - mb);
+            saa += (x - ma) * (x - ma);
+            sbb += (y - mb) * (y - mb);
+        }
+        let r = if saa > 0.0 && sbb > 0.0 { sab / (saa * sbb).sqrt() } else { f64::NAN };
+        columns.insert(
+            label.clone(),
+            json!({"max_abs_difference": max, "rms_difference": rms, "rms_percent_of_range": 100.0 * rms / (hi - lo), "correlation": r}),
+        );
+        panels_data.push((label.clone(), mine, resampled, max));
+    }
+    if columns.is_empty() {
+        bail!("{}: no column in common with the results (ours: {})", path.display(), ours.labels[1..].join(", "));
+    }
+    let panels: Vec<crate::plot::Panel> = panels_data
+        .iter()
+        .map(|(label, mine, theirs, max)| {
+            let unit = if label.ends_with("_force") { "N" } else { "N·m" };
+            let max = if *max >= 0.01 { format!("{max:.2} {unit}") } else { format!("{max:.1e} {unit}") };
+            crate::plot::Panel {
+                title: format!("{label} (max |Δ| {max})"),
+                y_label: if label.ends_with("_force") { "force (N)".into() } else { "moment (N·m)".into() },
+                series: vec![
+                    crate::plot::Series { label: "reference", x: &times, y: theirs, color: (150, 170, 200), width: 5 },
+                    crate::plot::Series { label: "humdyn", x: &times, y: mine, color: (200, 60, 40), width: 2 },
+                ],
+            }
+        })
+        .collect();
+    let name = path.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+    let svg = crate::plot::grid(&format!("generalized forces: humdyn vs {name}"), "time (s)", &panels, 3)?;
+    Ok((json!({"reference": path.display().to_string(), "columns": columns}), svg))
 }
 
 fn write_outputs(

@@ -460,6 +460,7 @@ pub fn lengths_from_osim(osim: &OsimImport) -> Result<(SegmentLengths, Vec<Strin
     let mut per_side: Vec<[Option<f64>; 6]> = vec![];
     let mut hips = vec![];
     let mut ankle_heights = vec![];
+    let mut has_arms = false;
     for s in ["r", "l"] {
         let hip = zero.named(&names(&["femur"], s));
         let knee = zero.named(&names(&["tibia"], s));
@@ -469,6 +470,7 @@ pub fn lengths_from_osim(osim: &OsimImport) -> Result<(SegmentLengths, Vec<Strin
         let shoulder = zero.named(&names(&["humerus"], s));
         let elbow = zero.named(&names(&["ulna", "radius"], s));
         let wrist = zero.named(&names(&["hand"], s));
+        has_arms |= shoulder.is_some();
         let dist = |a: &Option<(Vector3<f64>, String)>, b: &Option<(Vector3<f64>, String)>| match (a, b) {
             (Some(a), Some(b)) => Some((a.0 - b.0).norm()),
             _ => None,
@@ -538,7 +540,7 @@ pub fn lengths_from_osim(osim: &OsimImport) -> Result<(SegmentLengths, Vec<Strin
                 } else {
                     let h = (a - low).dot(&up);
                     notes.push(format!(
-                        "ankle_height_{s}: the default pose does not stand on the ground (lowest foot point {gap:.4} m above it): {h:.4} m above the lowest foot point ({what}), a lower bound"
+                        "ankle_height_{s}: the default pose does not stand on the ground (the lowest foot point {gap:+.4} m from it): {h:.4} m above the lowest foot point ({what}), a lower bound"
                     ));
                     h
                 };
@@ -594,11 +596,10 @@ pub fn lengths_from_osim(osim: &OsimImport) -> Result<(SegmentLengths, Vec<Strin
             "trunk: not derived (no C7 marker on the torso; the gait models' torso carries no C7 landmark)".into(),
         ),
     }
-    if out.upper_arm.is_none() && out.forearm.is_none() {
-        notes.push(
-            "upper_arm, forearm: not derived (no humerus, ulna or radius and hand bodies: the model has no arms)"
-                .into(),
-        );
+    if !has_arms {
+        notes.push("upper_arm, forearm: not derived (no humerus_r/l bodies: the model has no arms)".into());
+    } else if out.upper_arm.is_none() || out.forearm.is_none() {
+        notes.push("upper_arm, forearm: the arm lacks an ulna or radius, or a hand body".into());
     }
     if out.thigh.is_none() && out.shank.is_none() && out.hip_separation.is_none() && out.foot.is_none() {
         return Err(ScalingError::MissingBodies {
