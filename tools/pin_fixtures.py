@@ -255,7 +255,7 @@ def urdf_sampler(model, unbounded_range=math.pi):
     return sample
 
 
-def urdf_fixture(name, rel_path, floating, seed, count, unbounded_range=math.pi):
+def urdf_fixture(name, rel_path, floating, seed, count, unbounded_range=math.pi, osim=None):
     path = os.path.join(REPO, rel_path)
     if floating:
         model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
@@ -267,6 +267,10 @@ def urdf_fixture(name, rel_path, floating, seed, count, unbounded_range=math.pi)
                    if model.frames[f].type == pin.FrameType.BODY]
     out = header(name, seed)
     out["source"] = {"urdf": rel_path, "floating": floating}
+    if osim is not None:
+        # humdyn checks the model it imports from this OpenSim file (the URDF
+        # is humdyn's export of it, which Pinocchio loads)
+        out["source"]["osim"] = osim
     out["gravity"] = vec(model.gravity.linear)
     out["total_mass"] = _f(sum(i.mass for i in model.inertias))
     out["universe_mass"] = _f(model.inertias[0].mass)
@@ -495,6 +499,10 @@ def main(argv=None):
                      unbounded_range=1.0),
         urdf_fixture("human_euler_rigid_floating", "models/human_euler_rigid.urdf",
                      True, s + 5, 8),
+        # an OpenSim model (slider root, pin and custom joints, rotated offset
+        # frames) as humdyn imports it, exported to URDF
+        urdf_fixture("osim_legs_fixed", "models/osim_legs.urdf", False, s + 6, 8,
+                     osim="models/osim_legs.osim"),
     ]
     for k, (roots, tags) in enumerate(tree_plan(s + 10)):
         fixtures.append(tree_fixture(f"tree_{k}", roots, tags, s + 20 + k, 8))

@@ -13,6 +13,7 @@ $H model human --height 1.75 --mass 70 --sex male --variant euler,rigid-spine -o
 $H model export "$tmp/human_euler_rigid.toml" -o "$tmp/human_euler_rigid.urdf" 2>/dev/null
 cp "$tmp/human_euler_rigid.urdf" models/human_euler_rigid.urdf
 $H model picture models/human.toml -o docs/human-model.svg
+$H model export models/osim_legs.osim -o models/osim_legs.urdf 2>/dev/null
 if [ -n "${PYTHON:-}" ]; then
   "$PYTHON" tools/pin_fixtures.py --out crates/humdyn/tests/fixtures/pinocchio
 fi

@@ -30,12 +30,13 @@ use std::path::PathBuf;
 const TOL: f64 = 1e-9;
 
 /// The fixtures the generator writes; every one must be present and checked.
-const FIXTURES: [&str; 9] = [
+const FIXTURES: [&str; 10] = [
     "simple_humanoid_floating",
     "romeo_small_floating",
     "romeo_small_fixed",
     "human_floating",
     "human_euler_rigid_floating",
+    "osim_legs_fixed",
     "tree_0",
     "tree_1",
     "tree_2",
@@ -190,7 +191,16 @@ fn tree_model(fx: &Value) -> Model {
 
 fn fixture_model(fx: &Value) -> Model {
     let src = &fx["source"];
-    if let Some(urdf) = src["urdf"].as_str() {
+    if let Some(osim) = src["osim"].as_str() {
+        // the model humdyn imports from the OpenSim file (Pinocchio read its
+        // URDF export); OpenSim's gravity is 9.80665 along −y, Pinocchio's
+        // the URDF default: compare with the fixture's
+        let imp =
+            humdyn::io::osim::parse_file(&common::repo_root().join(osim)).unwrap_or_else(|e| panic!("{osim}: {e}"));
+        let mut spec = imp.model.spec().clone();
+        spec.gravity = vec3(&fx["gravity"]);
+        humdyn::model::ModelBuilder::from_spec(spec).build().expect("the imported model with the fixture's gravity")
+    } else if let Some(urdf) = src["urdf"].as_str() {
         let floating = src["floating"].as_bool().expect("source.floating");
         let model = parse_file(&common::repo_root().join(urdf), &UrdfOptions { floating, ..Default::default() })
             .unwrap_or_else(|e| panic!("{urdf}: {e}"))
@@ -401,6 +411,11 @@ fn human_floating() {
 #[test]
 fn human_euler_rigid_floating() {
     check_fixture("human_euler_rigid_floating");
+}
+
+#[test]
+fn osim_legs_fixed() {
+    check_fixture("osim_legs_fixed");
 }
 
 #[test]

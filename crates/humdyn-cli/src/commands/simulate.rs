@@ -19,7 +19,7 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct SimulateArgs {
-    /// The model file (.urdf or .toml).
+    /// The model file (.urdf, .osim or .toml).
     model: PathBuf,
     /// Add a free root joint (URDF input).
     #[arg(long)]

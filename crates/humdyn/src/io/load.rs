@@ -1,5 +1,6 @@
-//! Loading a model file by its extension: URDF (`.urdf`, `.xml`) or
-//! humdyn's TOML model file (`.toml`), with what the importer noted.
+//! Loading a model file by its extension: URDF (`.urdf`, `.xml`), OpenSim
+//! (`.osim`) or humdyn's TOML model file (`.toml`), with what the importer
+//! noted.
 
 use super::model_file::model_from_file;
 use super::urdf::{UrdfOptions, parse_file};
@@ -26,6 +27,18 @@ pub fn load_model(path: &Path, floating: bool) -> Result<Loaded, ImportError> {
             let imp = parse_file(path, &UrdfOptions { floating, ..Default::default() })?;
             Ok(Loaded { model: imp.model, notes: imp.notes })
         }
+        "osim" => {
+            if floating {
+                return Err(ImportError::at(
+                    0,
+                    0,
+                    "`floating` (--floating) applies to URDF files; an OpenSim model defines its own root joint",
+                )
+                .in_file(file));
+            }
+            let imp = super::osim::parse_file(path)?;
+            Ok(Loaded { model: imp.model, notes: imp.notes })
+        }
         "toml" => {
             if floating {
                 return Err(ImportError::at(
@@ -37,9 +50,7 @@ pub fn load_model(path: &Path, floating: bool) -> Result<Loaded, ImportError> {
             }
             Ok(Loaded { model: model_from_file(path)?, notes: vec![] })
         }
-        _ => {
-            Err(ImportError::at(0, 0, format!("unknown model file type \"{ext}\" (expected .urdf or .toml)"))
-                .in_file(file))
-        }
+        _ => Err(ImportError::at(0, 0, format!("unknown model file type \"{ext}\" (expected .urdf, .osim or .toml)"))
+            .in_file(file)),
     }
 }

@@ -11,8 +11,8 @@
 //! - [`scenario`]: scenario files for `humdyn run`, read and resolved into
 //!   a model, an initial state, forces and settings.
 
-mod error;
 pub mod bvh;
+mod error;
 pub mod load;
 pub mod loads;
 pub mod model_file;

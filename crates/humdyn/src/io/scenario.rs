@@ -103,7 +103,7 @@ pub struct ScenarioSpec {
 pub struct BodySpec {
     /// The 17-segment human body.
     pub human: Option<HumanSpec>,
-    /// A model file (.urdf or .toml), relative to the scenario file.
+    /// A model file (.urdf, .osim or .toml), relative to the scenario file.
     pub model: Option<String>,
     /// Add a free root joint (URDF files).
     #[serde(default)]

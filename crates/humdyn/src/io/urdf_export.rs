@@ -150,6 +150,29 @@ impl Writer {
 /// limits (lower, upper, effort, velocity), damping.
 type Step = (String, &'static str, Vector3<f64>, Option<(f64, f64, f64, f64)>, f64);
 
+/// A custom joint as a chain of single-axis joints, when every function is
+/// the identity of its own coordinate or zero: the translations (axes fixed
+/// in the joint frame) first, then the rotations (each axis carried by the
+/// ones before), named after the coordinates; `(name, type, axis,
+/// coordinate)`.
+fn custom_steps(c: &crate::model::CustomJoint) -> Option<Vec<(String, &'static str, Vector3<f64>, usize)>> {
+    let mut used = vec![false; c.coordinates];
+    let mut out = vec![];
+    for (ty, axes) in [("prismatic", &c.translations), ("revolute", &c.rotations)] {
+        for a in axes.iter() {
+            match a.coordinate {
+                None if a.function.constant_value() == Some(0.0) => {}
+                Some(k) if a.function.is_identity() && !used[k] => {
+                    used[k] = true;
+                    out.push((c.names[k].clone(), ty, a.axis, k));
+                }
+                _ => return None,
+            }
+        }
+    }
+    used.iter().all(|&u| u).then_some(out)
+}
+
 fn finite_or(x: f64) -> f64 {
     if x.is_finite() { x } else { NO_LIMIT }
 }
@@ -218,6 +241,17 @@ pub fn export_string(model: &Model<f64>) -> (String, Vec<Note>) {
             JointType::Free if model.parents()[i] == 0 => {
                 w.joint(j.name(), "floating", parent, child, &x, None, None, 0.0);
             }
+            JointType::Custom(c) if custom_steps(c).is_none() => {
+                let q0 = vec![0.0; c.coordinates];
+                w.note(
+                    format!("joint `{}`", j.name()),
+                    format!(
+                        "custom joint whose functions are not all the identity or zero: URDF cannot express it; written as a fixed joint at its coordinates' zero ({})",
+                        c.names.join(", ")
+                    ),
+                );
+                w.joint(j.name(), "fixed", parent, child, &(x * c.transform(&q0)), None, None, 0.0);
+            }
             kind => {
                 // a chain of single-axis joints through massless links
                 let mut steps: Vec<Step> = vec![];
@@ -236,6 +270,13 @@ pub fn export_string(model: &Model<f64>) -> (String, Vec<Note>) {
                                 limit(k, k),
                                 damping(k),
                             ));
+                        }
+                    }
+                    JointType::Custom(c) => {
+                        for (name, ty, axis, k) in custom_steps(c).unwrap_or_default() {
+                            let lim = limit(k, k)
+                                .or_else(|| (ty == "prismatic").then_some((-NO_LIMIT, NO_LIMIT, NO_LIMIT, NO_LIMIT)));
+                            steps.push((name, ty, axis, lim, damping(k)));
                         }
                     }
                     JointType::Spherical => {

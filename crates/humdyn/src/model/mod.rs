@@ -21,8 +21,8 @@ mod shape;
 
 pub use builder::{BodySpec, BuildError, ChainSpec, ModelBuilder, ModelSpec, PoseSpec, ShapeSpec, SiteSpec};
 pub use chain::Chain;
-pub use frame::{Frame, FrameKind};
 pub use custom::{AxisFunction, CubicPieces, CustomJoint, FunctionError, TransformAxis};
+pub use frame::{Frame, FrameKind};
 pub use joint::{AxisLimit, Joint, JointSpring, JointType, RotationLimits};
 pub use layout::{Layout, Quantity};
 pub use shape::{Geometry, Shape};
