@@ -4,6 +4,8 @@
 use humdyn::inverse::Filter;
 use humdyn::inverse::trial::{Plates, osim_trial};
 use humdyn::io::{loads, osim, sto};
+mod common;
+
 use std::path::PathBuf;
 
 /// The walking trial's folder: `$HUMDYN_DATA/opensim-gait10dof`, or
@@ -197,4 +199,120 @@ fn human_scaled_to_the_subjects_segment_lengths_follows_opensim() {
         "the generic angle is gait2392's"
     );
     human_against_opensim(&o, hip, &offsets, 0.99, 4.0);
+}
+
+#[test]
+fn human_configurations_survive_the_motion_table_and_the_joint_map() {
+    use humdyn::inverse::CoordinateMap;
+    use humdyn::inverse::human::{HumanMap, human_motion_table};
+    let mut o = humdyn::human::HumanOptions::new(1.70, 65.0, humdyn::human::Sex::Female);
+    o.three_dof = humdyn::human::ThreeDof::Euler;
+    o.rigid_spine = true;
+    let model = humdyn::human::human(&o).expect("human");
+    let mut r = common::rng(5);
+    let (times, qs): (Vec<f64>, Vec<Vec<f64>>) = (0..40)
+        .map(|k| {
+            // random configurations near the standing pose, the root turning
+            // through more than a full turn about the vertical
+            let mut q = model.random_configuration(&mut r).as_slice().to_vec();
+            let yaw = 0.2 * k as f64;
+            let rot = nalgebra::UnitQuaternion::from_euler_angles(0.1, -0.2, yaw)
+                * nalgebra::UnitQuaternion::from_matrix(&humdyn::spatial::rotation::quat_matrix(
+                    &model.pose("standing").unwrap()[3..7],
+                ));
+            q[3..7].copy_from_slice(&[rot.w, rot.i, rot.j, rot.k]);
+            (k as f64 * 0.01, q)
+        })
+        .unzip();
+    let table = human_motion_table(&model, &times, &qs).expect("table");
+    let names: Vec<String> = table.labels[1..].to_vec();
+    let map = HumanMap::new(&model, &names, nalgebra::Vector3::zeros(), &[]).expect("map");
+    assert!(map.ignored.is_empty(), "{:?}", map.ignored);
+    let (mut q, mut v, mut a) = (vec![0.0; model.nq()], vec![0.0; model.nv()], vec![0.0; model.nv()]);
+    let zero = vec![0.0; names.len()];
+    let mut worst = 0.0f64;
+    for (row, q_ref) in table.rows.iter().zip(&qs) {
+        map.map(&row[1..], &zero, &zero, &mut q, &mut v, &mut a);
+        let sign = if q[3] * q_ref[3] + q[4] * q_ref[4] + q[5] * q_ref[5] + q[6] * q_ref[6] < 0.0 { -1.0 } else { 1.0 };
+        for k in 0..model.nq() {
+            let s = if (3..7).contains(&k) { sign } else { 1.0 };
+            worst = worst.max((q[k] - s * q_ref[k]).abs());
+        }
+    }
+    println!("configurations through the table and back: {worst:.1e}");
+    assert!(worst < 1e-12);
+}
+
+#[test]
+fn a_bvh_walk_written_from_the_human_model_gives_back_its_motion_and_its_dynamics() {
+    use humdyn::io::bvh::{BvhUnits, parse_str, write_bvh};
+    use humdyn::io::retarget::{RetargetOptions, retarget};
+    use humdyn::motion::{GaitParameters, GaitPattern};
+    let mut o = humdyn::human::HumanOptions::new(1.75, 70.0, humdyn::human::Sex::Male);
+    o.three_dof = humdyn::human::ThreeDof::Euler;
+    o.rigid_spine = true;
+    let model = humdyn::human::human(&o).expect("human");
+    // one stride of the gait pattern at 1.2 m/s, 100 Hz: hips, knees and
+    // ankles from the pattern, the root moving forward at the speed
+    let gait = GaitPattern::new(&GaitParameters::from_speed_cadence(1.2, 110.0)).expect("gait");
+    let standing = model.pose("standing").unwrap().to_vec();
+    let idx = |j: &str| model.idx_q(model.joint_index(j).unwrap());
+    let (mut g, mut gd, mut gdd) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    let times: Vec<f64> = (0..=(gait.stride_time() * 100.0) as usize).map(|k| k as f64 * 0.01).collect();
+    let qs: Vec<Vec<f64>> = times
+        .iter()
+        .map(|&t| {
+            gait.eval(t, &mut g, &mut gd, &mut gdd).expect("gait");
+            let mut q = standing.clone();
+            q[0] += gait.pelvis_tx(t);
+            // hip_flexion_r, knee_flexion_r, ankle_dorsiflexion_r, then left
+            for (k, s) in ["r", "l"].iter().enumerate() {
+                q[idx(&format!("hip_{s}"))] = -g[3 * k];
+                q[idx(&format!("knee_{s}"))] = g[3 * k + 1];
+                q[idx(&format!("ankle_{s}"))] = -g[3 * k + 2];
+            }
+            q
+        })
+        .collect();
+    let (mut bvh, of_body) = common::skeleton::standing_skeleton(&model);
+    let clavicle = vec![nalgebra::Matrix3::identity(); qs.len()];
+    bvh.frames = common::skeleton::frames_for(&model, &bvh, &of_body, &qs, &clavicle);
+    let text = write_bvh(&bvh);
+    if let Ok(p) = std::env::var("HUMDYN_WRITE_BVH") {
+        std::fs::write(p, &text).unwrap();
+    }
+    let back = parse_str(&text, "walk.bvh", BvhUnits::Auto).expect("reads");
+    let r = retarget(&back, &model, &RetargetOptions::default()).expect("retargets");
+    let mut worst = 0.0f64;
+    for (a, b) in r.q.iter().zip(&qs) {
+        for k in 7..model.nq() {
+            worst = worst.max((a[k] - b[k]).abs());
+        }
+        for k in 0..3 {
+            worst = worst.max((a[k] - b[k]).abs());
+        }
+    }
+    println!("BVH walk → retargeted configurations: largest difference {worst:.1e}");
+    assert!(worst < 1e-7, "{worst}");
+    // inverse dynamics of it equals that of the configurations it was
+    // written from (ground reactions estimated alike)
+    let fit = humdyn::inverse::trial::HumanFit { hip_offset: nalgebra::Vector3::zeros(), angle_offsets: vec![] };
+    let solve = |q: &[Vec<f64>]| {
+        let table = humdyn::inverse::human::human_motion_table(&model, &r.times, q).expect("table");
+        let filter = Filter::Butterworth { cutoff: 6.0, order: 2 };
+        humdyn::inverse::trial::human_trial(&model, &fit, &table, None, filter, vec![], None).expect("inverse dynamics")
+    };
+    let (sol, ignored) = solve(&r.q);
+    let (direct, _) = solve(&qs);
+    assert!(ignored.is_empty(), "{ignored:?}");
+    let mut worst = 0.0f64;
+    for (a, b) in sol.generalized.rows.iter().zip(&direct.generalized.rows) {
+        for (x, y) in a.iter().zip(b) {
+            assert!(x.is_finite());
+            worst = worst.max((x - y).abs());
+        }
+    }
+    println!("generalized forces, BVH path vs the configurations themselves: {worst:.1e} (N·m, N)");
+    assert!(worst < 1e-6, "{worst}");
+    assert!(sol.generalized.labels.iter().any(|l| l == "knee_r_moment"));
 }

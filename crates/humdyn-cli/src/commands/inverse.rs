@@ -3,7 +3,7 @@
 //! [--filter butterworth|opensim|none] [--cutoff 6] -o OUTDIR`: inverse
 //! dynamics of a recorded trial, written as OpenSim storage files and CSV.
 
-use crate::output::write_atomic;
+use crate::output::{print_stdout, write_atomic};
 use anyhow::{Context, Result, bail};
 use humdyn::human::{HumanOptions, Sex, ThreeDof};
 use humdyn::inverse::trial::{HumanFit, Plates, human_trial, osim_trial};
@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The motion: OpenSim coordinates (.mot or .sto; degrees or radians as the header says).
+    /// The motion: OpenSim coordinates (.mot or .sto; degrees or radians as the header says), or a BVH file retargeted onto the human body.
     motion: PathBuf,
     /// Force plates in OpenSim's .mot layout.
     #[arg(long)]
@@ -36,7 +36,7 @@ pub struct Args {
     /// male or female (de Leva's table for the generic human model).
     #[arg(long, default_value = "male")]
     sex: String,
-    /// Scale the generic human to a subject's segment lengths: an OpenSim .osim model of the subject.
+    /// Scale the generic human to a subject's segment lengths: the subject's OpenSim model (.osim) or a static marker trial (.trc).
     #[arg(long, requires = "height")]
     scale_to: Option<PathBuf>,
     /// butterworth (zero-lag low-pass), opensim (OpenSim's inverse-dynamics signal path, to match its results) or none.
@@ -87,15 +87,107 @@ fn external_loads(a: &Args, grf: &Path, notes: &mut Vec<String>) -> Result<Exter
     }
 }
 
+/// The generic human for inverse dynamics (Euler-angle joints, rigid
+/// spine), scaled to a subject when `--scale-to` names an `.osim` model or
+/// a static `.trc` trial; with how it is fitted to OpenSim's coordinates.
+fn scaled_human(
+    a: &Args,
+    height: f64,
+    mass: f64,
+    notes: &mut Vec<String>,
+    header: &mut Vec<String>,
+) -> Result<(humdyn::Model, HumanFit, String)> {
+    let sex = Sex::from_name(&a.sex).with_context(|| format!("--sex: expected male or female, got \"{}\"", a.sex))?;
+    let mut o = HumanOptions::new(height, mass, sex);
+    o.three_dof = ThreeDof::Euler;
+    o.rigid_spine = true;
+    let mut fit = HumanFit::generic(height);
+    let mut desc = format!("humdyn human, {height} m, {mass} kg, {} (de Leva)", a.sex);
+    if let Some(s) = &a.scale_to {
+        let ext = s.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let (lengths, scale_notes) = match ext.as_str() {
+            "osim" => {
+                let imp = osim::parse_file(s)?;
+                fit = HumanFit::subject(&imp).with_context(|| {
+                    format!("{}: no femur_r/femur_l joints on the pelvis to place the hips", s.display())
+                })?;
+                humdyn::human::scaling::lengths_from_osim(&imp)
+            }
+            "trc" => humdyn::human::scaling::lengths_from_markers(&humdyn::io::trc::read_file(s)?),
+            _ => bail!("--scale-to {}: expected an OpenSim model (.osim) or a marker trial (.trc)", s.display()),
+        }
+        .with_context(|| format!("segment lengths from {}", s.display()))?;
+        o.lengths = lengths;
+        notes.extend(scale_notes);
+        desc.push_str(&format!(", segment lengths of {}", s.display()));
+        header.push(format!("humdyn_scale_to={}", s.display()));
+    }
+    Ok((humdyn::human::human(&o)?, fit, desc))
+}
+
 pub fn run(a: &Args) -> Result<()> {
     let filter = filter_of(a)?;
-    let motion = sto::parse_file(&a.motion)?;
+    let bvh = a.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("bvh"));
     let mut notes: Vec<String> = vec![];
     let plate_data = match &a.grf {
+        Some(_) if bvh => bail!(
+            "--grf with a BVH motion: the plates' lab frame is not the BVH's; give the motion as OpenSim coordinates (.mot) to use force plates"
+        ),
         Some(g) => Some((sto::parse_file(g)?, external_loads(a, g, &mut notes)?)),
         None => None,
     };
     let plates = plate_data.as_ref().map(|(t, l)| Plates { table: t, loads: l, lowpass: a.grf_cutoff });
+    let mut header = vec![format!("humdyn_motion={}", a.motion.display())];
+    if let Some(g) = &a.grf {
+        header.push(format!("humdyn_grf={}", g.display()));
+    }
+    let mut report = String::new();
+    // the human body and the motion as a table of coordinates
+    let human = match (&a.model, a.height, a.mass) {
+        (Some(m), _, _) if m.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim")) => None,
+        (Some(m), _, _) => {
+            let model = humdyn::io::model_file::model_from_file(m)?;
+            header.push(format!("humdyn_model={}", m.display()));
+            let desc = format!("human model {}", m.display());
+            // its stature, from the standing height of its hips against the
+            // 1.80 m body's
+            let hips = |m: &humdyn::Model| m.pose("standing").map_or(f64::NAN, |q| q[2]);
+            let reference = humdyn::human::human(&HumanOptions::new(1.80, 70.0, Sex::Male))?;
+            let height = 1.80 * hips(&model) / hips(&reference);
+            if !height.is_finite() {
+                bail!("{}: not a humdyn human model (no standing pose with a free root)", m.display());
+            }
+            Some((model, HumanFit::generic(height), desc))
+        }
+        (None, Some(height), Some(mass)) => {
+            let (model, fit, desc) = scaled_human(a, height, mass, &mut notes, &mut header)?;
+            header.push(format!("humdyn_model={desc}"));
+            Some((model, fit, desc))
+        }
+        _ => {
+            bail!("give the subject's model (--model MODEL.osim|MODEL.toml) or a height and mass (--height H --mass M)")
+        }
+    };
+    let motion = if bvh {
+        let Some((model, _, _)) = &human else {
+            bail!("a BVH motion is retargeted onto the human body: give --height and --mass (or a human model file)")
+        };
+        let b = humdyn::io::bvh::read_file(&a.motion, humdyn::io::bvh::BvhUnits::Auto)?;
+        let r = humdyn::io::retarget::retarget(&b, model, &humdyn::io::retarget::RetargetOptions::default())
+            .with_context(|| format!("retargeting {} onto the human body", a.motion.display()))?;
+        notes.push(format!(
+            "BVH retargeted ({} frames, positions scaled by {:.4}): {}",
+            r.times.len(),
+            r.scale,
+            r.used.iter().map(|m| format!("{} → {}", m.bvh, m.model)).collect::<Vec<_>>().join(", ")
+        ));
+        if !r.ignored.is_empty() {
+            notes.push(format!("BVH joints not used: {}", r.ignored.join(", ")));
+        }
+        humdyn::inverse::human::human_motion_table(model, &r.times, &r.q).map_err(anyhow::Error::msg)?
+    } else {
+        sto::parse_file(&a.motion)?
+    };
     let frames = motion.rows.len() as u64;
     let bar = ProgressBar::new(frames);
     bar.set_style(
@@ -104,13 +196,8 @@ pub fn run(a: &Args) -> Result<()> {
             .progress_chars("=> "),
     );
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let mut header = vec![format!("humdyn_motion={}", a.motion.display())];
-    if let Some(g) = &a.grf {
-        header.push(format!("humdyn_grf={}", g.display()));
-    }
-    let mut report = String::new();
-    let (solution, model_desc, mass): (Solution, String, f64) = match (&a.model, a.height, a.mass) {
-        (Some(m), _, _) if m.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim")) => {
+    let (solution, model_desc, mass): (Solution, String, f64) = match (&a.model, human) {
+        (Some(m), None) => {
             let imp = osim::parse_file(m)?;
             for n in &imp.notes {
                 report.push_str(&format!("{n}\n"));
@@ -120,56 +207,21 @@ pub fn run(a: &Args) -> Result<()> {
                 .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
             (sol, format!("OpenSim model {}", m.display()), imp.model.total_mass())
         }
-        (Some(m), _, _) => {
-            let model = humdyn::io::model_file::model_from_file(m)?;
-            header.push(format!("humdyn_model={}", m.display()));
-            let (sol, ignored) = human_trial(
-                &model,
-                &HumanFit::generic(1.80),
-                &motion,
-                plates.as_ref(),
-                filter,
-                header,
-                Some(&progress),
-            )
-            .with_context(|| format!("inverse dynamics of {} on {}", a.motion.display(), m.display()))?;
-            if !ignored.is_empty() {
-                notes.push(format!("motion columns the human model does not have, ignored: {}", ignored.join(", ")));
-            }
-            (sol, format!("human model {}", m.display()), model.total_mass())
-        }
-        (None, Some(height), Some(mass)) => {
-            let sex =
-                Sex::from_name(&a.sex).with_context(|| format!("--sex: expected male or female, got \"{}\"", a.sex))?;
-            let mut o = HumanOptions::new(height, mass, sex);
-            o.three_dof = ThreeDof::Euler;
-            o.rigid_spine = true;
-            let mut fit = HumanFit::generic(height);
-            let mut desc = format!("humdyn human, {height} m, {mass} kg, {} (de Leva)", a.sex);
-            if let Some(s) = &a.scale_to {
-                let imp = osim::parse_file(s)?;
-                fit = HumanFit::subject(&imp).with_context(|| {
-                    format!("{}: no femur_r/femur_l joints on the pelvis to place the hips", s.display())
-                })?;
-                let (lengths, scale_notes) = humdyn::human::scaling::lengths_from_osim(&imp)
-                    .with_context(|| format!("segment lengths from {}", s.display()))?;
-                o.lengths = lengths;
-                notes.extend(scale_notes);
-                desc.push_str(&format!(", segment lengths of {}", s.display()));
-                header.push(format!("humdyn_scale_to={}", s.display()));
-            }
-            let model = humdyn::human::human(&o)?;
-            header.push(format!("humdyn_model={desc}"));
+        (_, Some((model, fit, desc))) => {
+            // a BVH table places the root itself (no hip offset, no angle offsets)
+            let fit =
+                if bvh { HumanFit { hip_offset: nalgebra::Vector3::zeros(), angle_offsets: vec![] } } else { fit };
             let (sol, ignored) = human_trial(&model, &fit, &motion, plates.as_ref(), filter, header, Some(&progress))
                 .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
             if !ignored.is_empty() {
                 notes.push(format!("motion columns the human model does not have, ignored: {}", ignored.join(", ")));
             }
-            (sol, desc, mass)
+            if plates.is_none() {
+                notes.push("no force plates: ground reactions estimated from the motion (see docs/inverse.md)".into());
+            }
+            (sol, desc, model.total_mass())
         }
-        _ => {
-            bail!("give the subject's model (--model MODEL.osim|MODEL.toml) or a height and mass (--height H --mass M)")
-        }
+        (None, None) => unreachable!("checked above"),
     };
     bar.finish_and_clear();
     let comparison = match &a.compare {
@@ -180,10 +232,10 @@ pub fn run(a: &Args) -> Result<()> {
     if let Some((json, svg)) = comparison {
         write_atomic(&a.output.join("comparison.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
         write_atomic(&a.output.join("comparison.svg"), svg.as_bytes())?;
-        println!(
-            "compared with {}: comparison.json, comparison.svg",
+        print_stdout(&format!(
+            "compared with {}: comparison.json, comparison.svg\n",
             a.compare.as_ref().map_or(String::new(), |p| p.display().to_string())
-        );
+        ))?;
     }
     Ok(())
 }
@@ -302,7 +354,7 @@ fn write_outputs(
         write_atomic(&dir.join("import_report.txt"), report.as_bytes())?;
     }
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    println!(
+    let mut text = format!(
         "inverse dynamics of {} frames ({:.3}–{:.3} s) on {model}\nroot residual: force RMS {:.1} N ({:.1} % BW), peak {:.1} N ({:.1} % BW); moment RMS {:.1} N·m, peak {:.1} N·m\nwrote {}",
         times.len(),
         times.first().unwrap_or(&0.0),
@@ -316,7 +368,8 @@ fn write_outputs(
         dir.display()
     );
     for n in notes {
-        println!("note: {n}");
+        text.push_str(&format!("\nnote: {n}"));
     }
-    Ok(())
+    text.push('\n');
+    print_stdout(&text)
 }

@@ -22,7 +22,9 @@
 //! | `pelvis_tilt`, `pelvis_list`, `pelvis_rotation` | root orientation `R_y(−tilt) R_x(list) R_z(rotation)` on the standing pose | |
 //! | `pelvis_tx`, `pelvis_ty`, `pelvis_tz` | root position: `G (t + R h)`, `h` the mid-hip point in OpenSim's pelvis frame | |
 //!
-//! Other columns (subtalar, toes, arms) are ignored and listed. Rates and
+//! Columns named after the human's own angle coordinates (`shoulder_r_1x`,
+//! `elbow_r_1x`, `knee_r`, ...; see `Model::q_names`) drive them directly;
+//! other columns (subtalar, toes, OpenSim's arms) are ignored and listed. Rates and
 //! accelerations of the root are exact (body-frame `ω`, `v` and their
 //! derivatives from the Euler rates); a reported generalized force is
 //! `τ_os,k = τ · ∂v/∂q̇_os,k`, the power-conjugate of its coordinate.
@@ -103,6 +105,17 @@ impl HumanMap {
                 )),
             }
         };
+        // (name, q index, v index) of every coordinate of the angle joints
+        let mut own = vec![];
+        for b in 1..model.nbodies() {
+            let kind = model.joint(b).kind();
+            if matches!(kind, JointType::Revolute { .. } | JointType::Euler { .. }) {
+                let names = crate::model::coordinate_names(model.joint(b).name(), kind, false);
+                for (k, n) in names.into_iter().enumerate() {
+                    own.push((n, model.idx_q(b) + k, model.idx_v(b) + k));
+                }
+            }
+        }
         let mut drives = vec![];
         let mut reported = vec![];
         let mut ignored = vec![];
@@ -125,7 +138,8 @@ impl HumanMap {
                     Some(("hip_rotation", r, s)) => Some(joint(&format!("hip_{s}"), 2, r)?),
                     Some(("knee_angle", _, s)) => Some(joint(&format!("knee_{s}"), 0, -1.0)?),
                     Some(("ankle_angle", _, s)) => Some(joint(&format!("ankle_{s}"), 0, -1.0)?),
-                    _ => None,
+                    // the human's own coordinates of its angle joints
+                    _ => own.iter().find(|(name, _, _)| name == n).map(|&(_, iq, iv)| Drive::Joint(iq, iv, 1.0)),
                 },
             };
             match d {
@@ -286,4 +300,57 @@ pub fn sagittal_offsets(knee_in_femur: &[(&str, Vector3<f64>)]) -> Vec<(String, 
         out.push((format!("knee_angle_{side}"), -alpha));
     }
     out
+}
+
+/// A motion of the human model's own configurations (one `q` per frame, as
+/// retargeting gives them) as a table [`HumanMap`] replays: the root as
+/// `pelvis_tilt`, `pelvis_list`, `pelvis_rotation` (rad, the rotation from
+/// the standing pose, unwrapped over frames) and `pelvis_tx|ty|tz` (the
+/// root in OpenSim's ground axes; use a zero hip offset), then every
+/// coordinate of the angle joints under its own name.
+pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Result<crate::io::sto::Table, String> {
+    let root = model.joint_index("root").ok_or("the model has no `root` joint: not a humdyn human model")?;
+    let rest = model.pose("standing").ok_or("the model has no \"standing\" pose")?;
+    let iq = model.idx_q(root);
+    let r0 = quat_matrix(&rest[iq + 3..iq + 7]);
+    let seq = crate::spatial::rotation::EulerSequence::from_name("yxz").ok_or("no yxz sequence")?;
+    let g = ground_to_world();
+    let mut labels: Vec<String> =
+        ["time", "pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+    let mut own = vec![];
+    for b in 1..model.nbodies() {
+        let kind = model.joint(b).kind();
+        if matches!(kind, JointType::Revolute { .. } | JointType::Euler { .. }) {
+            for (k, n) in crate::model::coordinate_names(model.joint(b).name(), kind, false).into_iter().enumerate() {
+                labels.push(n);
+                own.push(model.idx_q(b) + k);
+            }
+        }
+    }
+    let mut rows = vec![];
+    let mut prev: Option<[f64; 3]> = None;
+    for (t, q) in times.iter().zip(qs) {
+        if q.len() != model.nq() {
+            return Err(format!("a configuration has {} entries, the model nq = {}", q.len(), model.nq()));
+        }
+        let rp = quat_matrix(&q[iq + 3..iq + 7]) * r0.transpose();
+        let mut a = seq.angles(&rp);
+        if let Some(p) = prev {
+            for k in 0..3 {
+                a[k] = p[k] + (a[k] - p[k] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+            }
+        }
+        prev = Some(a);
+        let pos = g.transpose() * Vector3::new(q[iq], q[iq + 1], q[iq + 2]);
+        let mut row = vec![*t, -a[0], a[1], a[2], pos.x, pos.y, pos.z];
+        row.extend(own.iter().map(|&k| q[k]));
+        rows.push(row);
+    }
+    let mut table = crate::io::sto::Table::new("humdyn human motion", labels, rows);
+    table.in_degrees = Some(false);
+    Ok(table)
 }

@@ -155,7 +155,11 @@ type Step = (String, &'static str, Vector3<f64>, Option<(f64, f64, f64, f64)>, f
 /// in the joint frame) first, then the rotations (each axis carried by the
 /// ones before), named after the coordinates; `(name, type, axis,
 /// coordinate)`.
-fn custom_steps(c: &crate::model::CustomJoint) -> Option<Vec<(String, &'static str, Vector3<f64>, usize)>> {
+/// One single-axis joint of a custom joint's chain: name, URDF type, axis,
+/// coordinate.
+type ChainStep = (String, &'static str, Vector3<f64>, usize);
+
+fn custom_steps(c: &crate::model::CustomJoint) -> Option<Vec<ChainStep>> {
     let mut used = vec![false; c.coordinates];
     let mut out = vec![];
     for (ty, axes) in [("prismatic", &c.translations), ("revolute", &c.rotations)] {

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod bodies;
+pub mod skeleton;
 
 use humdyn::Model;
 use humdyn::human::{HumanOptions, InertiaModel, Sex, ThreeDof, human};
