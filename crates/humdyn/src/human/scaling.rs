@@ -760,6 +760,23 @@ impl Trial<'_> {
 /// Per-frame points (`None` where missing).
 type Track = Vec<Option<Vector3<f64>>>;
 
+/// The centre of the joint between two segments (their cluster poses per
+/// frame) on their functional axis, at the axis point nearest the
+/// `proximal` joint centre (as seen from the proximal segment), tracked
+/// over the frames; with the axis.
+fn functional_centre(
+    proximal_poses: &[Option<Pose>],
+    distal_poses: &[Option<Pose>],
+    proximal: &Track,
+) -> Result<(Track, FunctionalAxis), String> {
+    let axis = functional_axis(proximal_poses, distal_poses)?;
+    let local = stats_point(
+        proximal_poses.iter().zip(proximal).filter_map(|(x, p)| Some(x.as_ref()?.inverse().act_point(p.as_ref()?))),
+    );
+    let centre = axis.nearest(&local.unwrap_or_else(Vector3::zeros));
+    Ok((proximal_poses.iter().map(|x| x.as_ref().map(|x| x.act_point(&centre))).collect(), axis))
+}
+
 fn midpoints(a: &Track, b: &Track) -> Track {
     a.iter().zip(b).map(|(a, b)| Some((a.as_ref()? + b.as_ref()?) / 2.0)).collect()
 }
@@ -928,13 +945,9 @@ pub fn lengths_from_markers_with(
             knee = midpoints(&track(k_lat), &track(k_med));
             knee_how = format!("mid-point of {} and {}", name(k_lat), name(k_med));
         } else if let (Some(tp), Some(sp)) = (&thigh_poses, &shank_poses) {
-            match functional_axis(tp, sp) {
-                Ok(axis) => {
-                    let h_local = stats_point(
-                        tp.iter().zip(&hip).filter_map(|(x, h)| Some(x.as_ref()?.inverse().act_point(h.as_ref()?))),
-                    );
-                    let k_local = axis.nearest(&h_local.unwrap_or_else(Vector3::zeros));
-                    knee = tp.iter().map(|x| x.as_ref().map(|x| x.act_point(&k_local))).collect();
+            match functional_centre(tp, sp, &hip) {
+                Ok((track, axis)) => {
+                    knee = track;
                     knee_how = format!(
                         "functional axis of the thigh ({}) and shank ({}) clusters over {} frames (rotation spread {:.3}), at its point nearest the hip centre",
                         cluster_list(&thigh_cluster),
@@ -967,13 +980,9 @@ pub fn lengths_from_markers_with(
             ankle_how = format!("mid-point of {} and {}", name(a_lat), name(a_med));
             ankle_from_markers = true;
         } else if let (Some(sp), Some(fp)) = (&shank_poses, &foot_poses) {
-            match functional_axis(sp, fp) {
-                Ok(axis) => {
-                    let k_local = stats_point(
-                        sp.iter().zip(&knee).filter_map(|(x, k)| Some(x.as_ref()?.inverse().act_point(k.as_ref()?))),
-                    );
-                    let a_local = axis.nearest(&k_local.unwrap_or_else(Vector3::zeros));
-                    ankle = sp.iter().map(|x| x.as_ref().map(|x| x.act_point(&a_local))).collect();
+            match functional_centre(sp, fp, &knee) {
+                Ok((track, axis)) => {
+                    ankle = track;
                     ankle_how = format!(
                         "functional axis of the shank ({}) and foot ({}) clusters over {} frames (rotation spread {:.3}), at its point nearest the knee centre",
                         cluster_list(&shank_cluster),

@@ -44,6 +44,8 @@ enum Drive {
     PelvisRotation(usize),
     /// Pelvis translation along OpenSim ground axis `k`.
     PelvisTranslation(usize),
+    /// A column the human model does not have.
+    Ignored,
 }
 
 /// The map from OpenSim gait coordinates to the human model's state.
@@ -150,7 +152,7 @@ impl HumanMap {
                 }
                 None => {
                     ignored.push(n.clone());
-                    drives.push(Drive::PelvisTranslation(usize::MAX));
+                    drives.push(Drive::Ignored);
                 }
             }
         }
@@ -180,13 +182,13 @@ impl HumanMap {
                     ang_d[r] = qdm[k];
                     ang_dd[r] = qddm[k];
                 }
-                Drive::PelvisTranslation(r) if r < 3 => {
+                Drive::PelvisTranslation(r) => {
                     has_translation = true;
                     t[r] = qm[k];
                     td[r] = qdm[k];
                     tdd[r] = qddm[k];
                 }
-                Drive::PelvisTranslation(_) => {}
+                Drive::Ignored => {}
             }
         }
         // pelvis rotation in the world: R_y(−tilt) R_x(list) R_z(rotation)
@@ -260,7 +262,7 @@ impl CoordinateMap for HumanMap {
 
 impl HumanMap {
     fn ignored_column(&self, k: usize) -> bool {
-        self.drives[k] == Drive::PelvisTranslation(usize::MAX)
+        self.drives[k] == Drive::Ignored
     }
 }
 
