@@ -19,6 +19,35 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     })
 }
 
+/// Writes several files into `dir` as one set: each to a temporary name
+/// first, then all renamed into place, so that a failure leaves the old set
+/// (or nothing) rather than a mix; `stale` names files of an earlier run that
+/// this set does not replace and that are removed.
+pub fn write_set(dir: &Path, files: &[(&str, Vec<u8>)], stale: &[&str]) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    let tmp = |name: &str| dir.join(format!(".{name}.tmp"));
+    let mut written: Vec<&str> = vec![];
+    for (name, bytes) in files {
+        if let Err(e) = std::fs::write(tmp(name), bytes) {
+            for n in &written {
+                let _ = std::fs::remove_file(tmp(n));
+            }
+            return Err(e).with_context(|| format!("cannot write {}", dir.join(name).display()));
+        }
+        written.push(name);
+    }
+    for (name, _) in files {
+        std::fs::rename(tmp(name), dir.join(name))
+            .with_context(|| format!("cannot move the output into place at {}", dir.join(name).display()))?;
+    }
+    for name in stale {
+        if !files.iter().any(|(n, _)| n == name) {
+            let _ = std::fs::remove_file(dir.join(name));
+        }
+    }
+    Ok(())
+}
+
 /// Prints to standard output; a closed pipe (`humdyn ... | head`) ends the
 /// output quietly instead of failing.
 pub fn print_stdout(text: &str) -> Result<()> {

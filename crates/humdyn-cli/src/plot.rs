@@ -47,10 +47,15 @@ pub fn grid(title: &str, x_label: &str, panels: &[Panel], columns: usize) -> Res
             let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
             let ys = panel.series.iter().flat_map(|s| s.y.iter()).filter(finite);
             let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
-            if !(x0.is_finite() && y0.is_finite()) {
+            // a panel whose range is not finite (no data, or values near
+            // f64::MAX) is left empty
+            if !(x0.is_finite() && y0.is_finite() && (x1 - x0).is_finite() && (y1 - y0).is_finite()) {
                 continue;
             }
-            let pad = ((y1 - y0) * 0.08).max(1e-9);
+            let pad = ((y1 - y0) * 0.08).max(1e-9 * y1.abs().max(y0.abs()).max(1.0));
+            if !(y0 - pad).is_finite() || !(y1 + pad).is_finite() {
+                continue;
+            }
             let (x1, y0, y1) = (if x1 > x0 { x1 } else { x0 + 1.0 }, y0 - pad, y1 + pad);
             let mut chart = ChartBuilder::on(&area)
                 .caption(&panel.title, ("sans-serif", 16))

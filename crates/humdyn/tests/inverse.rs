@@ -36,7 +36,9 @@ fn subject_model_reproduces_opensim_inverse_dynamics() {
     let ext = loads::parse_file(&d.join("subject01_walk_grf.xml")).expect("xml");
     let reference = sto::parse_file(&d.join("subject01_walk_ID.sto")).expect("ID");
     let plates = Plates { table: &grf, loads: &ext, lowpass: None };
-    let sol = osim_trial(&model, &motion, Some(&plates), Filter::OpenSim { cutoff: 6.0 }, vec![], None).expect("ID");
+    let (sol, notes) =
+        osim_trial(&model, &motion, Some(&plates), Filter::OpenSim { cutoff: 6.0 }, vec![], None).expect("ID");
+    assert!(notes.is_empty(), "every column is a coordinate and every coordinate is given: {notes:?}");
     assert_eq!(sol.generalized.rows.len(), reference.rows.len(), "frames");
     let mut worst = 0.0f64;
     for label in &reference.labels[1..] {

@@ -32,7 +32,7 @@ const STO: &[(&str, &str, u32)] = &[
     ("time_backwards.sto", "time 0.05 does not increase", 9),
     ("no_time.sto", "expected the first column label to be `time`", 7),
     ("columns_mismatch.sto", "nColumns=4, but the label line (line 7) has 3 labels", 4),
-    ("nan.sto", "column 2 (`a`): NaN", 8),
+    ("nan.sto", "column 2 (`a`): NaN is not a finite number", 8),
     ("duplicate_label.sto", "column label \"a\" appears twice", 7),
     ("ends_after_header.sto", "the file ends after `endheader`", 0),
     ("bad_in_degrees.sto", "inDegrees: expected yes or no, got \"maybe\"", 5),
@@ -135,4 +135,52 @@ fn osim_prefixes_and_mutations_never_panic() {
             let _ = osim::parse_str(s);
         }
     }
+}
+
+#[test]
+fn coordinates_find_their_place_whatever_the_joints_order() {
+    let text = std::fs::read_to_string(repo_root().join("models/osim_legs.osim")).unwrap();
+    // the same model with the joints listed leaves first
+    let start = text.find("<JointSet>").unwrap();
+    let end = text.find("</JointSet>").unwrap();
+    let joints: Vec<&str> = {
+        let body = &text[start..end];
+        let mut out = vec![];
+        let mut rest = body;
+        while let Some(i) = rest.find("      <") {
+            let tail = &rest[i + 7..];
+            let tag: String = tail.chars().take_while(|c| c.is_alphanumeric()).collect();
+            if tag == "objects" || tag.is_empty() {
+                rest = &rest[i + 7..];
+                continue;
+            }
+            let close = format!("</{tag}>");
+            let j = rest[i..].find(&close).unwrap() + i + close.len();
+            out.push(&rest[i..j]);
+            rest = &rest[j..];
+        }
+        out
+    };
+    assert_eq!(joints.len(), 12, "the joints of osim_legs");
+    let reversed: String = joints.iter().rev().map(|j| format!("{j}\n")).collect();
+    let reordered =
+        format!("{}<JointSet>\n      <objects>\n{reversed}      </objects>\n    {}", &text[..start], &text[end..]);
+    for t in [&text, &reordered] {
+        let imp = osim::parse_str(t).expect("imports");
+        let q_names = imp.model.q_names();
+        let default = imp.model.pose("default").unwrap();
+        for c in &imp.coordinates {
+            assert_eq!(q_names[c.index], c.name, "coordinate {} at q[{}]", c.name, c.index);
+            assert_eq!(default[c.index], c.default, "default of {}", c.name);
+        }
+    }
+    // the same coordinates (siblings come in the file's order)
+    let (a, b) = (osim::parse_str(&text).unwrap(), osim::parse_str(&reordered).unwrap());
+    let sorted = |m: &humdyn::Model| {
+        let mut v = m.q_names();
+        v.sort();
+        v
+    };
+    assert_eq!(sorted(&a.model), sorted(&b.model));
+    assert_ne!(a.model.q_names(), b.model.q_names(), "the reordering does move coordinates");
 }

@@ -3,7 +3,7 @@
 //! [--filter butterworth|opensim|none] [--cutoff 6] -o OUTDIR`: inverse
 //! dynamics of a recorded trial, written as OpenSim storage files and CSV.
 
-use crate::output::{print_stdout, write_atomic};
+use crate::output::{print_stdout, write_set};
 use anyhow::{Context, Result, bail};
 use humdyn::human::{HumanOptions, Sex, ThreeDof};
 use humdyn::inverse::trial::{HumanFit, Plates, human_trial, osim_trial};
@@ -196,16 +196,17 @@ pub fn run(a: &Args) -> Result<()> {
             .progress_chars("=> "),
     );
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let (solution, model_desc, mass): (Solution, String, f64) = match (&a.model, human) {
+    let (solution, model_desc, mass, human_body): (Solution, String, f64, bool) = match (&a.model, human) {
         (Some(m), None) => {
             let imp = osim::parse_file(m)?;
             for n in &imp.notes {
                 report.push_str(&format!("{n}\n"));
             }
             header.push(format!("humdyn_model={}", m.display()));
-            let sol = osim_trial(&imp, &motion, plates.as_ref(), filter, header, Some(&progress))
+            let (sol, trial_notes) = osim_trial(&imp, &motion, plates.as_ref(), filter, header, Some(&progress))
                 .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
-            (sol, format!("OpenSim model {}", m.display()), imp.model.total_mass())
+            notes.extend(trial_notes);
+            (sol, format!("OpenSim model {}", m.display()), imp.model.total_mass(), false)
         }
         (_, Some((model, fit, desc))) => {
             // a BVH table places the root itself (no hip offset, no angle offsets)
@@ -219,25 +220,44 @@ pub fn run(a: &Args) -> Result<()> {
             if plates.is_none() {
                 notes.push("no force plates: ground reactions estimated from the motion (see docs/inverse.md)".into());
             }
-            (sol, desc, model.total_mass())
+            (sol, desc, model.total_mass(), true)
         }
         (None, None) => unreachable!("checked above"),
     };
     bar.finish_and_clear();
+    let estimated = human_body && plates.is_none();
     let comparison = match &a.compare {
         Some(r) => Some(compare(&solution.generalized, &sto::parse_file(r)?, r)?),
         None => None,
     };
-    write_outputs(a, &solution, &model_desc, mass, filter, &notes, &report)?;
-    if let Some((json, svg)) = comparison {
-        write_atomic(&a.output.join("comparison.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
-        write_atomic(&a.output.join("comparison.svg"), svg.as_bytes())?;
-        print_stdout(&format!(
-            "compared with {}: comparison.json, comparison.svg\n",
-            a.compare.as_ref().map_or(String::new(), |p| p.display().to_string())
-        ))?;
-    }
-    Ok(())
+    let grf_kind = match (&a.grf, estimated) {
+        (Some(_), _) => "measured",
+        (None, true) => "estimated",
+        (None, false) => "none",
+    };
+    let comparison =
+        comparison.map(|(json, svg)| -> Result<_> { Ok((serde_json::to_string_pretty(&json)?, svg)) }).transpose()?;
+    let info = RunInfo {
+        model: &model_desc,
+        mass,
+        filter,
+        grf_kind,
+        notes: &notes,
+        report: &report,
+        comparison: comparison.as_ref(),
+    };
+    write_outputs(a, &solution, &info)
+}
+
+/// What the outputs record besides the solution.
+struct RunInfo<'a> {
+    model: &'a str,
+    mass: f64,
+    filter: Filter,
+    grf_kind: &'a str,
+    notes: &'a [String],
+    report: &'a str,
+    comparison: Option<&'a (String, String)>,
 }
 
 /// `ours` against `reference`, column by column (the reference
@@ -304,25 +324,25 @@ fn compare(ours: &sto::Table, reference: &sto::Table, path: &Path) -> Result<(se
     Ok((json!({"reference": path.display().to_string(), "columns": columns}), svg))
 }
 
-fn write_outputs(
-    a: &Args,
-    s: &Solution,
-    model: &str,
-    mass: f64,
-    filter: Filter,
-    notes: &[String],
-    report: &str,
-) -> Result<()> {
+fn write_outputs(a: &Args, s: &Solution, info: &RunInfo) -> Result<()> {
+    let RunInfo { model, mass, filter, grf_kind, notes, report, comparison } = *info;
     let dir = &a.output;
-    let files: [(&str, String); 7] = [
-        ("inverse_dynamics.sto", s.generalized.to_sto()),
-        ("inverse_dynamics.csv", s.generalized.to_csv()),
-        ("kinematics.sto", s.kinematics.to_sto()),
-        ("reactions.sto", s.reactions.to_sto()),
-        ("reactions.csv", s.reactions.to_csv()),
-        ("kinetics.sto", s.kinetics.to_sto()),
-        ("kinetics.csv", s.kinetics.to_csv()),
+    let mut files: Vec<(&str, Vec<u8>)> = vec![
+        ("inverse_dynamics.sto", s.generalized.to_sto().into_bytes()),
+        ("inverse_dynamics.csv", s.generalized.to_csv().into_bytes()),
+        ("kinematics.sto", s.kinematics.to_sto().into_bytes()),
+        ("reactions.sto", s.reactions.to_sto().into_bytes()),
+        ("reactions.csv", s.reactions.to_csv().into_bytes()),
+        ("kinetics.sto", s.kinetics.to_sto().into_bytes()),
+        ("kinetics.csv", s.kinetics.to_csv().into_bytes()),
     ];
+    if !report.is_empty() {
+        files.push(("import_report.txt", report.as_bytes().to_vec()));
+    }
+    if let Some((json, svg)) = comparison {
+        files.push(("comparison.json", json.as_bytes().to_vec()));
+        files.push(("comparison.svg", svg.as_bytes().to_vec()));
+    }
     let r = &s.residuals;
     let bw = r.body_weight;
     let times = s.generalized.times();
@@ -334,7 +354,11 @@ fn write_outputs(
         "start_s": times.first(),
         "end_s": times.last(),
         "filter": filter.describe(),
-        "grf": match &a.grf { Some(g) => json!({"file": g.display().to_string(), "kind": "measured", "lowpass_hz": a.grf_cutoff}), None => json!({"kind": "none", "note": "no force plates: the root residual carries the whole ground reaction"}) },
+        "grf": match (&a.grf, grf_kind) {
+            (Some(g), _) => json!({"file": g.display().to_string(), "kind": "measured", "lowpass_hz": a.grf_cutoff}),
+            (None, "estimated") => json!({"kind": "estimated", "note": "no force plates: ground reactions estimated from the motion (contact from foot height and speed, smooth-step double-support shares)"}),
+            _ => json!({"kind": "none", "note": "no force plates: the root residual carries the whole ground reaction"}),
+        },
         "residual": {
             "force_rms_n": r.force_rms,
             "force_peak_n": r.force_peak,
@@ -346,14 +370,8 @@ fn write_outputs(
         "notes": notes,
         "outputs": files.iter().map(|(n, _)| *n).chain(["summary.json"]).collect::<Vec<_>>(),
     });
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    for (name, text) in &files {
-        write_atomic(&dir.join(name), text.as_bytes())?;
-    }
-    if !report.is_empty() {
-        write_atomic(&dir.join("import_report.txt"), report.as_bytes())?;
-    }
-    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    files.push(("summary.json", serde_json::to_string_pretty(&summary)?.into_bytes()));
+    write_set(dir, &files, &["import_report.txt", "comparison.json", "comparison.svg"])?;
     let mut text = format!(
         "inverse dynamics of {} frames ({:.3}–{:.3} s) on {model}\nroot residual: force RMS {:.1} N ({:.1} % BW), peak {:.1} N ({:.1} % BW); moment RMS {:.1} N·m, peak {:.1} N·m\nwrote {}",
         times.len(),
@@ -369,6 +387,9 @@ fn write_outputs(
     );
     for n in notes {
         text.push_str(&format!("\nnote: {n}"));
+    }
+    if let Some(r) = &a.compare {
+        text.push_str(&format!("\ncompared with {}: comparison.json, comparison.svg", r.display()));
     }
     text.push('\n');
     print_stdout(&text)

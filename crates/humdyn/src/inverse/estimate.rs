@@ -116,14 +116,10 @@ pub fn estimate(
     let mut speeds = vec![];
     let mut soles = vec![];
     for fr in 0..frames {
-        for k in 0..ncols {
-            qm[k] = motion.q[k][fr];
-            qdm[k] = motion.qd[k][fr];
-            qddm[k] = motion.qdd[k][fr];
-        }
+        motion.frame(fr, &mut qm, &mut qdm, &mut qddm);
         map.map(&qm, &qdm, &qddm, &mut q, &mut v, &mut a);
         rnea(model, &mut data, &q, &v, &a)?;
-        let w = data.joint_wrench_at_joint(1);
+        let w = crate::algorithms::root_residual_wrench(model, &data).unwrap_or_else(crate::spatial::Force::zero);
         let c = data.placement(1).trans;
         wrench.push((w.lin, w.ang + c.cross(&w.lin)));
         forward_kinematics_vel(model, &mut data, &q, &v)?;

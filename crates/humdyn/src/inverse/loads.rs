@@ -79,16 +79,27 @@ impl Loads {
         lowpass: Option<f64>,
     ) -> Result<Self, InverseError> {
         let times = table.times();
+        if times.len() < 2 {
+            return Err(InverseError::Loads(format!(
+                "the force-plate data have {} row; at least 2 are needed to interpolate them",
+                times.len()
+            )));
+        }
         let spline = |f: &ExternalForce, prefix: &str| -> Result<[CubicSpline; 3], InverseError> {
             let cols = f.columns(table, prefix).map_err(InverseError::Loads)?;
             let mk = |k: usize| -> Result<CubicSpline, InverseError> {
+                let label = &table.labels[cols[k]];
+                let plate_error =
+                    |e: crate::motion::MotionError| InverseError::Loads(format!("force-plate column `{label}`: {e}"));
                 let mut y: Vec<f64> = table.rows.iter().map(|r| r[cols[k]]).collect();
                 if let Some(fc) = lowpass {
-                    let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
-                    let filt = butterworth_zero_phase(4, fc, 1.0 / dt, false).map_err(InverseError::Signal)?;
-                    y = filtfilt(&filt, &y).map_err(InverseError::Signal)?;
+                    let dt = crate::motion::min_step(&times).map_err(plate_error)?;
+                    let filt = butterworth_zero_phase(4, fc, 1.0 / dt, false).map_err(|e| {
+                        InverseError::Loads(format!("--grf-cutoff {fc} Hz for plates sampled every {dt} s: {e}"))
+                    })?;
+                    y = filtfilt(&filt, &y).map_err(plate_error)?;
                 }
-                CubicSpline::new(&times, &y, CubicEnd::Natural).map_err(InverseError::Signal)
+                CubicSpline::new(&times, &y, CubicEnd::Natural).map_err(plate_error)
             };
             Ok([mk(0)?, mk(1)?, mk(2)?])
         };
@@ -106,6 +117,12 @@ impl Loads {
             };
         let mut forces = vec![];
         for f in &loads.forces {
+            if lookup(&f.body).is_some_and(|(b, _)| b == 0) {
+                return Err(InverseError::Loads(format!(
+                    "external force \"{}\" (line {}) acts on the ground: it must act on a body of the model",
+                    f.name, f.line
+                )));
+            }
             forces.push(AppliedForce {
                 name: f.name.clone(),
                 body: find(f, &f.body, "body")?,
@@ -127,6 +144,17 @@ impl Loads {
             ground,
             description,
         })
+    }
+
+    /// The time span the loads' data cover, s (`None` for estimated loads).
+    pub fn span(&self) -> Option<(f64, f64)> {
+        match &self.source {
+            Source::Splined(f) => f.first().map(|f| {
+                let t = f.force[0].times();
+                (t[0], t[t.len() - 1])
+            }),
+            Source::Sampled(_) => None,
+        }
     }
 
     /// Every force at output frame `frame` (time `t`), in world

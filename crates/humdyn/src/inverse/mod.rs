@@ -32,16 +32,30 @@ pub use signal::{Differentiated, Filter, differentiate};
 pub enum InverseError {
     /// The coordinates could not be filtered or differentiated.
     #[error("coordinates: {0}")]
-    Signal(#[from] MotionError),
+    Signal(MotionError),
     /// The external loads do not fit the model or the data.
     #[error("external loads: {0}")]
     Loads(String),
     /// The motion does not fit the model.
     #[error("motion: {0}")]
     Motion(String),
-    /// An algorithm refused its input.
+    /// An algorithm refused its input, or gave a result that is not finite.
     #[error("{0}")]
-    Model(#[from] crate::Error),
+    Model(String),
+}
+
+// the messages carry the inner errors' text (no `source`, so that a chain
+// of causes does not print them twice)
+impl From<MotionError> for InverseError {
+    fn from(e: MotionError) -> Self {
+        InverseError::Signal(e)
+    }
+}
+
+impl From<crate::Error> for InverseError {
+    fn from(e: crate::Error) -> Self {
+        InverseError::Model(e.to_string())
+    }
 }
 
 /// Maps the differentiated motion coordinates of one frame (`q_m`, `q̇_m`,
@@ -175,6 +189,7 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
     let (mut qm, mut qdm, mut qddm) = (vec![0.0; ncols], vec![0.0; ncols], vec![0.0; ncols]);
     let mut samples = vec![];
     let mut wrenches: Vec<ExternalWrench> = vec![];
+    let mut tau = vec![0.0; nv];
     let frames = p.motion.times.len();
     let mass = model.total_mass();
     let g = model.gravity().norm();
@@ -182,6 +197,7 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
     let root_dofs: Vec<usize> =
         if model.nbodies() > 1 { (0..model.nv_of(1)).map(|k| model.idx_v(1) + k).collect() } else { vec![] };
     let free_root = root_dofs.len() == 6;
+    let root_rot = if model.nbodies() > 1 { root_rotational(model) } else { vec![] };
     let joints: Vec<String> = model.joints().iter().map(|j| j.name().to_string()).collect();
     let v_names = model.v_names();
 
@@ -192,16 +208,12 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
     let (mut f2, mut fpk, mut m2, mut mpk) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for fr in 0..frames {
         let t = p.motion.times[fr];
-        for k in 0..ncols {
-            qm[k] = p.motion.q[k][fr];
-            qdm[k] = p.motion.qd[k][fr];
-            qddm[k] = p.motion.qdd[k][fr];
-        }
+        p.motion.frame(fr, &mut qm, &mut qdm, &mut qddm);
         p.map.map(&qm, &qdm, &qddm, &mut q, &mut v, &mut a);
         forward_kinematics(model, &mut data, &q)?;
         match p.loads {
             Some(l) => {
-                let placements = data.placements().to_vec();
+                let placements = data.placements();
                 l.evaluate(fr, t, &|b| placements[b], &mut samples, &mut wrenches);
             }
             None => {
@@ -209,10 +221,16 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
                 wrenches.clear();
             }
         }
-        let tau = rnea_with_external(model, &mut data, &q, &v, &a, &wrenches)?.clone();
+        tau.copy_from_slice(rnea_with_external(model, &mut data, &q, &v, &a, &wrenches)?.as_slice());
+        if let Some(k) = tau.iter().position(|x| !x.is_finite()) {
+            return Err(InverseError::Model(format!(
+                "the generalized force of `{}` is {} at t = {t} s: the motion or the loads hold values too large for the dynamics",
+                v_names[k], tau[k]
+            )));
+        }
         let mut row = vec![t];
         row.resize(1 + p.map.reported().len(), 0.0);
-        p.map.forces(&qm, tau.as_slice(), &mut row[1..]);
+        p.map.forces(&qm, &tau, &mut row[1..]);
         generalized.push(row);
 
         let mut row = vec![t];
@@ -227,12 +245,12 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
             let w = data.joint_wrench_at_joint(i);
             row.extend_from_slice(&[w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z]);
         }
-        let root = if model.nbodies() > 1 { data.joint_wrench_at_joint(1) } else { crate::spatial::Force::zero() };
+        let root = crate::algorithms::root_residual_wrench(model, &data).unwrap_or_else(crate::spatial::Force::zero);
         let (rf, rm) = if free_root {
             (root.lin.norm(), root.ang.norm())
         } else {
             let (mut f, mut m) = (0.0, 0.0);
-            for (&d, rot) in root_dofs.iter().zip(root_rotational(model)) {
+            for (&d, &rot) in root_dofs.iter().zip(&root_rot) {
                 if rot { m += tau[d] * tau[d] } else { f += tau[d] * tau[d] }
             }
             (f.sqrt(), m.sqrt())

@@ -67,6 +67,18 @@ pub struct Differentiated {
     pub qdd: Vec<Vec<f64>>,
 }
 
+impl Differentiated {
+    /// Frame `fr`'s coordinates, rates and accelerations, one per column,
+    /// into `q`, `qd`, `qdd`.
+    pub fn frame(&self, fr: usize, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        for k in 0..self.q.len() {
+            q[k] = self.q[k][fr];
+            qd[k] = self.qd[k][fr];
+            qdd[k] = self.qdd[k][fr];
+        }
+    }
+}
+
 /// Smooths and differentiates `columns` (each sampled at `times`) over
 /// `[start, end]`.
 pub fn differentiate(

@@ -39,8 +39,9 @@ pub fn motion_columns(
 }
 
 /// Inverse dynamics of an OpenSim coordinate file on an imported OpenSim
-/// model. Coordinates the file lacks keep their defaults; columns that are
-/// not coordinates of the model are reported in the error if none match.
+/// model. Coordinates the file lacks keep their defaults and columns that
+/// are not coordinates of the model are ignored, both said in the notes
+/// returned; none matching is an error.
 pub fn osim_trial(
     osim: &OsimImport,
     motion: &Table,
@@ -48,8 +49,19 @@ pub fn osim_trial(
     filter: Filter,
     header: Vec<String>,
     progress: Option<&dyn Fn(usize, usize)>,
-) -> Result<Solution, InverseError> {
+) -> Result<(Solution, Vec<String>), InverseError> {
     let model = &osim.model;
+    let mut notes = vec![];
+    let ignored: Vec<&str> =
+        motion.labels[1..].iter().filter(|l| osim.coordinate(l).is_none()).map(String::as_str).collect();
+    if !ignored.is_empty() {
+        notes.push(format!("motion columns that are not coordinates of the model, ignored: {}", ignored.join(", ")));
+    }
+    let missing: Vec<&str> =
+        osim.coordinates.iter().filter(|c| !motion.labels.contains(&c.name)).map(|c| c.name.as_str()).collect();
+    if !missing.is_empty() {
+        notes.push(format!("coordinates the motion does not give, held at their defaults: {}", missing.join(", ")));
+    }
     let (names, cols) = motion_columns(motion, &|n| osim.coordinate(n).map(|c| c.rotational))?;
     if names.is_empty() {
         return Err(InverseError::Motion(format!(
@@ -66,7 +78,7 @@ pub fn osim_trial(
         .map(|c| Reported { name: c.name.clone(), dof: c.index, sign: 1.0, rotational: c.rotational })
         .collect();
     let map = DirectMap { index, rest, reported };
-    run(
+    let sol = run(
         model,
         motion,
         &names,
@@ -79,7 +91,8 @@ pub fn osim_trial(
         filter,
         header,
         progress,
-    )
+    )?;
+    Ok((sol, notes))
 }
 
 /// The common part: differentiate, spline the loads, solve.
@@ -100,12 +113,30 @@ pub(crate) fn run(
 ) -> Result<Solution, InverseError> {
     let times = motion.times();
     let (start, end) = (times[0], times[times.len() - 1]);
+    if times.len() < 3 {
+        return Err(InverseError::Motion(format!(
+            "the motion has {} frame(s); inverse dynamics needs at least 3 to differentiate it",
+            times.len()
+        )));
+    }
     let diff = differentiate(&times, cols, filter, start, end)?;
     let loads = match (plates, estimate) {
         (Some(p), _) => Some(Loads::new(p.loads, p.table, lookup, ground, p.lowpass)?),
         (None, Some(e)) => Some(super::estimate::estimate(model, &diff, map, e)?.0),
         (None, None) => None,
     };
+    // the plates must cover the motion (to within one plate sample)
+    if let (Some(l), Some(p)) = (&loads, plates)
+        && let Some((t0, t1)) = l.span()
+    {
+        let step = crate::motion::min_step(&p.table.times()).unwrap_or(0.0);
+        let (m0, m1) = (diff.times[0], diff.times[diff.times.len() - 1]);
+        if m0 < t0 - step || m1 > t1 + step {
+            return Err(InverseError::Loads(format!(
+                "the force plates cover {t0}–{t1} s, the motion {m0}–{m1} s: the plates must cover the whole motion"
+            )));
+        }
+    }
     header.push(format!("humdyn_coordinate_filter={}", filter.describe()));
     if let Some(l) = &loads {
         header.push(format!("humdyn_external_loads={}", l.description));
@@ -221,6 +252,22 @@ pub fn human_trial(
             "none of the motion's columns ({}) is an OpenSim gait coordinate the human model replays",
             names.join(", ")
         )));
+    }
+    if let Some(p) = plates {
+        // the human's segments are not OpenSim's bodies: only loads given in
+        // ground, with their points, can be placed on them
+        if let Some(f) =
+            p.loads.forces.iter().find(|f| f.force_frame != "ground" || f.point_frame != "ground" || f.point.is_none())
+        {
+            return Err(InverseError::Loads(format!(
+                "external force \"{}\" (line {}): on the human body, loads must be expressed in ground with their point of application (this one has force in \"{}\", point in \"{}\"{})",
+                f.name,
+                f.line,
+                f.force_frame,
+                f.point_frame,
+                if f.point.is_none() { ", no point columns" } else { "" }
+            )));
+        }
     }
     let ground = Transform::from_rotation(super::human::ground_to_world());
     let lookup = |b: &str| super::human::human_body_of(model, b).map(|i| (i, Transform::identity()));

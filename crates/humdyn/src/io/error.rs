@@ -29,6 +29,18 @@ impl ImportError {
     }
 }
 
+/// Reads a text file and parses it with `parse`; errors (reading or
+/// parsing) carry the file's path.
+pub fn parse_path<T>(
+    path: &std::path::Path,
+    parse: impl FnOnce(&str) -> Result<T, ImportError>,
+) -> Result<T, ImportError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(&name))?;
+    parse(&text).map_err(|e| e.in_file(name))
+}
+
 impl fmt::Display for ImportError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if let Some(file) = &self.file {

@@ -40,10 +40,7 @@ pub struct ExternalLoads {
 
 /// Reads an ExternalLoads file; errors carry the file's path.
 pub fn parse_file(path: &std::path::Path) -> Result<ExternalLoads, ImportError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(&name))?;
-    parse_str(&text).map_err(|e| e.in_file(name))
+    super::parse_path(path, parse_str)
 }
 
 /// Parses ExternalLoads XML text.
@@ -65,7 +62,10 @@ pub fn parse_str(text: &str) -> Result<ExternalLoads, ImportError> {
             return Err(err_at(&f, format!("<objects> holds a <{}>, expected <ExternalForce>", f.tag_name().name())));
         }
         let name = f.attribute("name").unwrap_or("").to_string();
-        if text_of(&f, "isDisabled").is_some_and(|t| t == "true") {
+        // disabled: OpenSim 3's isDisabled, OpenSim 4's appliesForce
+        if text_of(&f, "isDisabled").is_some_and(|t| t == "true")
+            || text_of(&f, "appliesForce").is_some_and(|t| t == "false")
+        {
             continue;
         }
         let need = |tag: &'static str| {

@@ -27,4 +27,4 @@ pub mod urdf;
 mod urdf_export;
 mod xml;
 
-pub use error::{ImportError, Note, NoteKind};
+pub use error::{ImportError, Note, NoteKind, parse_path};

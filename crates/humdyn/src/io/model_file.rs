@@ -389,10 +389,7 @@ pub fn model_from_str(text: &str) -> Result<Model<f64>, ImportError> {
 
 /// Reads and builds a model file; errors carry the file's path.
 pub fn model_from_file(path: &std::path::Path) -> Result<Model<f64>, ImportError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(&name))?;
-    model_from_str(&text).map_err(|e| e.in_file(name))
+    super::parse_path(path, model_from_str)
 }
 
 /// A model description that TOML cannot hold.

@@ -113,10 +113,7 @@ impl OsimImport {
 
 /// Reads and imports an `.osim` file; errors carry the file's path.
 pub fn parse_file(path: &std::path::Path) -> Result<OsimImport, ImportError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(&name))?;
-    parse_str(&text).map_err(|e| e.in_file(name))
+    super::parse_path(path, parse_str)
 }
 
 /// The element's text as numbers (whitespace separated).
@@ -411,14 +408,21 @@ pub fn parse_str(text: &str) -> Result<OsimImport, ImportError> {
     let mut builder = ModelBuilder::new(model_node.attribute("name").unwrap_or("osim"));
     builder.gravity(gravity);
     let mut coordinates = vec![];
-    let mut q_index = 0;
-    let mut defaults = vec![];
+    // per coordinate: the humdyn joint that carries it and its place in it
+    // (the builder orders bodies depth-first, not in the file's order)
+    let mut carried_by: Vec<(String, usize)> = vec![];
+    let mut seen_coordinates: HashMap<String, u32> = HashMap::new();
     for j in &joints {
         let names: Vec<String> = j
             .coordinates
             .iter()
             .map(|c| super::xml::required(c, "name").map(str::to_string))
             .collect::<Result<_, _>>()?;
+        for (c, n) in j.coordinates.iter().zip(&names) {
+            if let Some(line) = seen_coordinates.insert(n.clone(), pos(c).0) {
+                return Err(err_at(c, format!("coordinate \"{n}\" is defined twice (first on line {line})")));
+            }
+        }
         let kind = joint_type(j, &names)?;
         let b = &bodies[&j.child.body];
         let mass = scalar(b, "mass", None)?;
@@ -434,7 +438,7 @@ pub fn parse_str(text: &str) -> Result<OsimImport, ImportError> {
         let mut spec = BodySpec::new(
             j.child.body.clone(),
             parent,
-            joint_name,
+            joint_name.clone(),
             kind.clone(),
             in_humdyn(&j.parent),
             mass,
@@ -468,11 +472,11 @@ pub fn parse_str(text: &str) -> Result<OsimImport, ImportError> {
                 );
             }
             let default = scalar(c, "default_value", Some(0.0))?;
-            defaults.push(default);
+            carried_by.push((joint_name.clone(), k));
             coordinates.push(OsimCoordinate {
                 name: names[k].clone(),
                 joint: j.name.clone(),
-                index: q_index + k,
+                index: 0,
                 default,
                 range: [range[0], range[1]],
                 clamped,
@@ -484,7 +488,6 @@ pub fn parse_str(text: &str) -> Result<OsimImport, ImportError> {
                 },
             });
         }
-        q_index += kind.nq();
         if kind.nq() > 0 {
             spec = spec.with_limits(lower, upper);
         }
@@ -555,8 +558,17 @@ pub fn parse_str(text: &str) -> Result<OsimImport, ImportError> {
             "read; inverse dynamics ignores constraint forces (as OpenSim's tool does), forward simulation does not enforce them",
         );
     }
+    let build_error = |e: crate::model::BuildError| err_at(&model_node, format!("the model cannot be built: {e}"));
+    let model = builder.build().map_err(build_error)?;
+    let mut defaults = model.neutral().as_slice().to_vec();
+    for (c, (joint, k)) in coordinates.iter_mut().zip(&carried_by) {
+        let b =
+            model.joint_index(joint).ok_or_else(|| err_at(&model_node, format!("joint `{joint}` was not built")))?;
+        c.index = model.idx_q(b) + k;
+        defaults[c.index] = c.default;
+    }
     builder.add_pose("default", defaults);
-    let model = builder.build().map_err(|e| err_at(&model_node, format!("the model cannot be built: {e}")))?;
+    let model = builder.build().map_err(build_error)?;
     Ok(OsimImport { model, coordinates, couplers, notes, offsets })
 }
 
@@ -627,8 +639,10 @@ fn joint_type(j: &OsimJoint, names: &[String]) -> Result<JointType<f64>, ImportE
                         )
                     })?;
                 let a = vec3(&ta, "axis", None)?;
+                // scaled by its largest component first: huge axes do not overflow
+                let a = a / a.amax().max(f64::MIN_POSITIVE);
                 let norm = a.norm();
-                if norm < 1e-12 {
+                if !(norm >= 1e-12 && norm.is_finite()) {
                     return Err(err_at(&ta, format!("CustomJoint \"{}\" {want}: the axis is zero", j.name)));
                 }
                 let cnames = child(&ta, "coordinates").and_then(|c| c.text()).unwrap_or("");

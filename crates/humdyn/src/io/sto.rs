@@ -94,10 +94,7 @@ impl Table {
 
 /// Reads a storage file; errors carry the file's path.
 pub fn parse_file(path: &std::path::Path) -> Result<Table, ImportError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(&name))?;
-    parse_str(&text).map_err(|e| e.in_file(name))
+    super::parse_path(path, parse_str)
 }
 
 /// Parses storage-file text.
@@ -158,8 +155,15 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
                 return Err(ImportError::at(0, 0, "the file ends after `endheader`: expected a line of column labels"));
             }
             Some((_, l)) if l.trim().is_empty() => continue,
+            // labels are tab-separated (and may hold spaces); whitespace when
+            // the line has no tab
             Some((line, l)) => {
-                break (line, l.split(['\t', ' ']).filter(|s| !s.is_empty()).map(str::to_string).collect::<Vec<_>>());
+                let labels: Vec<String> = if l.contains('\t') {
+                    l.split('\t').map(str::trim).filter(|s| !s.is_empty()).map(str::to_string).collect()
+                } else {
+                    l.split_whitespace().map(str::to_string).collect()
+                };
+                break (line, labels);
             }
         }
     };
@@ -196,8 +200,12 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
             let x: f64 = tok.parse().map_err(|_| {
                 ImportError::at(line, k as u32 + 1, format!("column {} (`{label}`): \"{tok}\" is not a number", k + 1))
             })?;
-            if x.is_nan() {
-                return Err(ImportError::at(line, k as u32 + 1, format!("column {} (`{label}`): NaN", k + 1)));
+            if !x.is_finite() {
+                return Err(ImportError::at(
+                    line,
+                    k as u32 + 1,
+                    format!("column {} (`{label}`): {x} is not a finite number", k + 1),
+                ));
             }
             row.push(x);
         }
@@ -229,7 +237,11 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
         return Err(ImportError::at(
             line,
             0,
-            format!("nRows={n}, but the file has {} data rows (the last on line {last_line}): truncated?", rows.len()),
+            format!(
+                "nRows={n}, but the file has {} data rows (the last on line {last_line}){}",
+                rows.len(),
+                if rows.len() < n { ": truncated?" } else { "" }
+            ),
         ));
     }
     Ok(Table { name, in_degrees, header, labels, rows })

@@ -92,9 +92,7 @@ pub fn parse_torques(text: &str, model: &Model) -> Result<TorqueTable, ImportErr
 
 /// Reads a torque table file for `model`.
 pub fn read_torques(path: &Path, model: &Model) -> Result<TorqueTable, ImportError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(path.display().to_string()))?;
-    parse_torques(&text, model).map_err(|e| e.in_file(path.display().to_string()))
+    super::parse_path(path, |text| parse_torques(text, model))
 }
 
 /// The comma-separated fields of a line, trimmed, with their 1-based

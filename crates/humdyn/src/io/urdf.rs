@@ -55,10 +55,7 @@ pub struct UrdfImport {
 
 /// Reads and imports a URDF file; errors carry the file's path.
 pub fn parse_file(path: &std::path::Path, options: &UrdfOptions) -> Result<UrdfImport, ImportError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ImportError::at(0, 0, format!("cannot read the file: {e}")).in_file(&name))?;
-    parse_str(&text, options).map_err(|e| e.in_file(name))
+    super::parse_path(path, |text| parse_str(text, options))
 }
 
 struct Link<'a> {
