@@ -1,8 +1,10 @@
 //! The `humdyn` command: inspect, export, evaluate, simulate and benchmark models.
 
 mod commands;
+mod figures;
 mod output;
 mod plot;
+mod report;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -35,6 +37,8 @@ enum Command {
     Run(commands::simulate::RunArgs),
     /// Inverse dynamics of a recorded motion (OpenSim coordinates, force plates): joint torques, reactions, residuals.
     Inverse(commands::inverse::Args),
+    /// Write or refresh a run's report (OUTDIR/report.html, animation.gltf) and print its path.
+    View(commands::view::Args),
 }
 
 #[derive(Subcommand)]
@@ -73,6 +77,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run_simulate(&a),
         Command::Run(a) => commands::simulate::run_scenario(&a),
         Command::Inverse(a) => commands::inverse::run(&a),
+        Command::View(a) => commands::view::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

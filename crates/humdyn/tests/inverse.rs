@@ -2,7 +2,7 @@
 //! result (the data live outside the repository: see `data_dir`).
 
 use humdyn::inverse::Filter;
-use humdyn::inverse::trial::{Plates, osim_trial};
+use humdyn::inverse::trial::{Ground, Plates, osim_trial};
 use humdyn::io::{loads, osim, sto};
 mod common;
 
@@ -104,7 +104,7 @@ fn human_against_opensim(
         &model,
         &humdyn::inverse::trial::HumanFit { hip_offset: hip, angle_offsets: offsets.to_vec() },
         &motion,
-        Some(&plates),
+        humdyn::inverse::trial::Ground::Plates(&plates),
         Filter::OpenSim { cutoff: 6.0 },
         vec![],
         None,
@@ -153,10 +153,12 @@ fn ground_reactions_estimated_from_the_motion_follow_the_plates() {
         humdyn::inverse::trial::HumanFit { hip_offset: nalgebra::Vector3::new(h[0], h[1], 0.0), angle_offsets: vec![] };
     let filter = Filter::OpenSim { cutoff: 6.0 };
     let plates = Plates { table: &grf, loads: &ext, lowpass: None };
-    let (measured, _) = humdyn::inverse::trial::human_trial(&model, &fit, &motion, Some(&plates), filter, vec![], None)
-        .expect("measured");
+    let (measured, _) =
+        humdyn::inverse::trial::human_trial(&model, &fit, &motion, Ground::Plates(&plates), filter, vec![], None)
+            .expect("measured");
     let (estimated, _) =
-        humdyn::inverse::trial::human_trial(&model, &fit, &motion, None, filter, vec![], None).expect("estimated");
+        humdyn::inverse::trial::human_trial(&model, &fit, &motion, Ground::Estimated(None), filter, vec![], None)
+            .expect("estimated");
     // vertical forces (world z) of each foot
     for side in ["right", "left"] {
         let m = measured.kinetics.column(&format!("{side}_force_z")).unwrap();
@@ -302,7 +304,8 @@ fn a_bvh_walk_written_from_the_human_model_gives_back_its_motion_and_its_dynamic
     let solve = |q: &[Vec<f64>]| {
         let table = humdyn::inverse::human::human_motion_table(&model, &r.times, q).expect("table");
         let filter = Filter::Butterworth { cutoff: 6.0, order: 2 };
-        humdyn::inverse::trial::human_trial(&model, &fit, &table, None, filter, vec![], None).expect("inverse dynamics")
+        humdyn::inverse::trial::human_trial(&model, &fit, &table, Ground::Estimated(None), filter, vec![], None)
+            .expect("inverse dynamics")
     };
     let (sol, ignored) = solve(&r.q);
     let (direct, _) = solve(&qs);

@@ -6,7 +6,7 @@
 use crate::output::{print_stdout, write_set};
 use anyhow::{Context, Result, bail};
 use humdyn::human::{HumanOptions, Sex, ThreeDof};
-use humdyn::inverse::trial::{HumanFit, Plates, human_trial, osim_trial};
+use humdyn::inverse::trial::{Ground, HumanFit, Plates, human_trial, osim_trial};
 use humdyn::inverse::{Filter, Solution};
 use humdyn::io::loads::{ExternalLoads, default_two_plates};
 use humdyn::io::{loads, osim, sto};
@@ -212,7 +212,11 @@ pub fn run(a: &Args) -> Result<()> {
             // a BVH table places the root itself (no hip offset, no angle offsets)
             let fit =
                 if bvh { HumanFit { hip_offset: nalgebra::Vector3::zeros(), angle_offsets: vec![] } } else { fit };
-            let (sol, ignored) = human_trial(&model, &fit, &motion, plates.as_ref(), filter, header, Some(&progress))
+            let reactions = match &plates {
+                Some(p) => Ground::Plates(p),
+                None => Ground::Estimated(None),
+            };
+            let (sol, ignored) = human_trial(&model, &fit, &motion, reactions, filter, header, Some(&progress))
                 .with_context(|| format!("inverse dynamics of {}", a.motion.display()))?;
             if !ignored.is_empty() {
                 notes.push(format!("motion columns the human model does not have, ignored: {}", ignored.join(", ")));
@@ -313,9 +317,24 @@ fn compare(ours: &sto::Table, reference: &sto::Table, path: &Path) -> Result<(se
                 title: format!("{label} (max |Δ| {max})"),
                 y_label: if label.ends_with("_force") { "force (N)".into() } else { "moment (N·m)".into() },
                 series: vec![
-                    crate::plot::Series { label: "reference", x: &times, y: theirs, color: (150, 170, 200), width: 5 },
-                    crate::plot::Series { label: "humdyn", x: &times, y: mine, color: (200, 60, 40), width: 2 },
+                    crate::plot::Series {
+                        label: "reference",
+                        x: &times,
+                        y: theirs,
+                        color: (150, 170, 200),
+                        width: 5,
+                        ..Default::default()
+                    },
+                    crate::plot::Series {
+                        label: "humdyn",
+                        x: &times,
+                        y: mine,
+                        color: (200, 60, 40),
+                        width: 2,
+                        ..Default::default()
+                    },
                 ],
+                ..Default::default()
             }
         })
         .collect();

@@ -7,5 +7,8 @@ pub mod export;
 pub mod human;
 pub mod info;
 pub mod inverse;
+pub mod outcome;
 pub mod picture;
+pub mod prescribed;
 pub mod simulate;
+pub mod view;

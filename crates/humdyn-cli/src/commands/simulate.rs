@@ -127,7 +127,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         ResolveError::File(e) => e.into(),
     })?;
     let stats_path = args.output.with_extension("stats.json");
-    execute(scenario, &args.model.display().to_string(), &args.output, &stats_path)
+    execute(scenario, &args.model.display().to_string(), &args.output, &stats_path).map(|_| ())
 }
 
 pub fn run_scenario(args: &RunArgs) -> Result<()> {
@@ -135,9 +135,19 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     if let Some(d) = &scenario.description {
         eprintln!("{}", d.trim());
     }
+    if let Some(m) = &scenario.motion {
+        return super::prescribed::run(&scenario, m, &args.scenario.display().to_string(), &args.output);
+    }
     let (csv, stats) = (args.output.join(&scenario.output.trajectory), args.output.join(&scenario.output.stats));
     let expected = scenario.expected.clone();
-    execute(scenario, &args.scenario.display().to_string(), &csv, &stats)?;
+    let (model, outcome) = execute(scenario, &args.scenario.display().to_string(), &csv, &stats)?;
+    // the 3D view and the report beside the results
+    let rows: Vec<Vec<f64>> = outcome.recording.rows().map(<[f64]>::to_vec).collect();
+    let scene = crate::report::scene::Scene::from_recording(&model, outcome.recording.columns(), &rows, None)
+        .map_err(anyhow::Error::msg)?;
+    write_atomic(&args.output.join("scene.json"), scene.to_json().as_bytes())?;
+    let report = super::view::write(&args.output)?;
+    eprintln!("report: {}", report.display());
     if let Some(e) = expected {
         eprintln!("expected: {}", e.trim());
     }
@@ -146,7 +156,7 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
 
 /// Runs a scenario with a progress bar, writes the samples and the
 /// statistics, and prints a summary.
-fn execute(scenario: Scenario, source: &str, csv: &Path, stats_path: &Path) -> Result<()> {
+fn execute(scenario: Scenario, source: &str, csv: &Path, stats_path: &Path) -> Result<(Model, Outcome)> {
     let Scenario { model, q0, v0, forces, settings, .. } = scenario;
     let bar = ProgressBar::new(1000);
     bar.set_style(ProgressStyle::with_template("{bar:30} t = {msg}").unwrap_or_else(|_| ProgressStyle::default_bar()));
@@ -173,7 +183,7 @@ fn execute(scenario: Scenario, source: &str, csv: &Path, stats_path: &Path) -> R
     write_atomic(stats_path, serde_json::to_string_pretty(&stats)?.as_bytes())?;
     eprintln!("{}", summary(&stats));
     eprintln!("wrote {} ({} samples) and {}", csv.display(), outcome.recording.len(), stats_path.display());
-    Ok(())
+    Ok((model, outcome))
 }
 
 /// The statistics file's content.

@@ -11,10 +11,12 @@
 //!    treadmill belt's; zero overground) is, unless given, the median
 //!    velocity of the lower foot's slowest sole point over the trial — and
 //!    the ground pushes (vertical force above 5 % of body weight).
-//! 3. Single support: the foot takes the whole wrench, its centre of
-//!    pressure is where the wrench's line of action meets the ground and
-//!    the rest of the moment about the vertical is its free moment, so the
-//!    root residual vanishes.
+//! 3. Single support: the foot takes the whole wrench; its centre of
+//!    pressure is where the wrench's line of action meets the ground,
+//!    brought onto the foot (the nearest point of its heel–toe line) when
+//!    it falls off it — what that leaves of the moment stays in the root
+//!    residual, the outside help the motion needed —, and the rest of the
+//!    moment about the vertical is its free moment.
 //! 4. Double support: the share of the foot that touched down last rises
 //!    along the smooth step `s(τ) = 3τ² − 2τ³` over the double-support
 //!    interval (`τ` from 0 at its touchdown to 1 at the other foot's
@@ -22,13 +24,14 @@
 //!    Jones & Howard (J Biomech 2008), with a polynomial instead of their
 //!    fitted curves; an interval at the trial's start or end, whose
 //!    touchdown or lift-off is not seen, is split evenly. Each foot's
-//!    centre of pressure is the point of its heel–toe line (on the ground)
-//!    nearest the total one, the vertical moment they leave is shared as
-//!    free moments, and the horizontal moment they leave stays in the
-//!    root residual, where it is reported. (Balancing that moment exactly
-//!    by sliding the two centres along their feet is ill-conditioned when
-//!    the feet are parallel: it moved the centres to heel and toe and made
-//!    the moments worse on the walking trial.)
+//!    centre of pressure starts at the point of its heel–toe line (on the
+//!    ground) nearest the total one; both are then shifted by what their
+//!    share-weighted mean misses of the total centre, so that the
+//!    horizontal moment balances exactly, and the vertical moment left is
+//!    shared as free moments. (Balancing by sliding the two centres along
+//!    their feet instead is ill-conditioned when the feet are parallel: it
+//!    moved them to heel and toe and made the moments worse on the walking
+//!    trial.)
 
 use super::loads::{LoadSample, Loads, Source};
 use super::{CoordinateMap, Differentiated, InverseError};
@@ -66,6 +69,10 @@ pub struct EstimateSettings {
     /// as the median velocity of the lower foot's slowest sole point
     /// (zero overground).
     pub ground_velocity: Option<Vector3<f64>>,
+    /// The contact timeline when it is known (per output frame, per foot),
+    /// instead of detecting it — a prescribed motion knows its supporting
+    /// foot.
+    pub contacts: Option<Contacts>,
 }
 
 impl EstimateSettings {
@@ -88,7 +95,14 @@ impl EstimateSettings {
                 .collect::<Result<_, _>>()?;
             feet.push(Foot { name: name.into(), body, sole });
         }
-        Ok(Self { feet, ground_height: None, height_threshold: 0.04, speed_threshold: 0.5, ground_velocity: None })
+        Ok(Self {
+            feet,
+            ground_height: None,
+            height_threshold: 0.04,
+            speed_threshold: 0.5,
+            ground_velocity: None,
+            contacts: None,
+        })
     }
 }
 
@@ -168,18 +182,29 @@ pub fn estimate(
         }
     };
     let speeds: Vec<Vec<f64>> = speeds.iter().map(|per| per.iter().map(|vs| slowest(vs, &belt)).collect()).collect();
-    let contacts: Contacts = (0..frames)
-        .map(|fr| {
-            let pushing = wrench[fr].0.dot(&up) > 0.05 * weight;
-            (0..nf)
-                .map(|k| {
-                    pushing
-                        && heights[fr][k] - ground < settings.height_threshold
-                        && speeds[fr][k] < settings.speed_threshold
-                })
-                .collect()
-        })
-        .collect();
+    if let Some(c) = &settings.contacts
+        && (c.len() != frames || c.iter().any(|row| row.len() != nf))
+    {
+        return Err(InverseError::Motion(format!(
+            "the contact timeline has {} frames of {} feet, the motion {frames} frames of {nf} feet",
+            c.len(),
+            c.first().map_or(0, Vec::len)
+        )));
+    }
+    let contacts: Contacts = settings.contacts.clone().unwrap_or_else(|| {
+        (0..frames)
+            .map(|fr| {
+                let pushing = wrench[fr].0.dot(&up) > 0.05 * weight;
+                (0..nf)
+                    .map(|k| {
+                        pushing
+                            && heights[fr][k] - ground < settings.height_threshold
+                            && speeds[fr][k] < settings.speed_threshold
+                    })
+                    .collect()
+            })
+            .collect()
+    });
     // shares
     let mut share = vec![vec![0.0; nf]; frames];
     let mut fr = 0;
@@ -240,11 +265,17 @@ pub fn estimate(
             p0
         };
         let loaded: Vec<usize> = (0..nf).filter(|&k| share[fr][k] > 0.0).collect();
-        let points: Vec<Vector3<f64>> = (0..nf)
-            .map(
-                |k| if loaded.len() == 1 { total_cop } else { nearest_on_sole(&soles[fr][k], &total_cop, &up, ground) },
-            )
-            .collect();
+        let mut points: Vec<Vector3<f64>> =
+            (0..nf).map(|k| nearest_on_sole(&soles[fr][k], &total_cop, &up, ground)).collect();
+        if loaded.len() > 1 {
+            // shift the feet's centres by what their weighted mean misses of
+            // the total one: the horizontal moment then balances exactly
+            let mean: Vector3<f64> = loaded.iter().map(|&k| points[k] * share[fr][k]).sum();
+            let miss = total_cop - mean;
+            for &k in &loaded {
+                points[k] += miss;
+            }
+        }
         // the vertical moment the centres leave is shared as free moments
         let unexplained =
             (m - loaded.iter().map(|&k| points[k].cross(&f) * share[fr][k]).sum::<Vector3<f64>>()).dot(&up);

@@ -155,7 +155,8 @@ pub struct Solution {
     /// coupling wrenches, root residual.
     pub reactions: Table,
     /// External loads (force, point, free moment), centre of mass position
-    /// and velocity, energies and joint powers.
+    /// and velocity, linear momentum and angular momentum about the centre
+    /// of mass (world axes), energies and joint powers.
     pub kinetics: Table,
     /// The root residual's size.
     pub residuals: Residuals,
@@ -279,6 +280,8 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
         let cd = h.lin / mass;
         row.extend_from_slice(c.as_slice());
         row.extend_from_slice(cd.as_slice());
+        row.extend_from_slice(h.lin.as_slice());
+        row.extend_from_slice(h.ang.as_slice());
         row.push(kinetic_energy(model, &mut data, &q, &v)?);
         row.push(gravitational_potential_energy(model, &mut data, &q)?);
         row.extend((0..nv).map(|k| tau[k] * v[k]));
@@ -337,6 +340,12 @@ pub fn solve(p: &Problem) -> Result<Solution, InverseError> {
     }
     for ax in ["x", "y", "z"] {
         labels.push(format!("com_velocity_{ax}"));
+    }
+    for ax in ["x", "y", "z"] {
+        labels.push(format!("linear_momentum_{ax}"));
+    }
+    for ax in ["x", "y", "z"] {
+        labels.push(format!("angular_momentum_{ax}"));
     }
     labels.push("kinetic_energy".into());
     labels.push("potential_energy".into());

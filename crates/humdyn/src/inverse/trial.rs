@@ -179,6 +179,15 @@ pub fn osim_hip_offset(osim: &OsimImport) -> Option<nalgebra::Vector3<f64>> {
     Some(sum / 2.0)
 }
 
+/// The ground reactions of a human trial: measured plates, or estimated
+/// from the motion (with the human body's default settings, or given ones).
+pub enum Ground<'a> {
+    /// Force plates.
+    Plates(&'a Plates<'a>),
+    /// Estimated ([`super::estimate`]).
+    Estimated(Option<super::estimate::EstimateSettings>),
+}
+
 /// How the human body is fitted to OpenSim's coordinates: the mid-hip
 /// point in OpenSim's pelvis frame (m) and the sagittal angle offsets
 /// ([`super::human::sagittal_offsets`]).
@@ -239,7 +248,7 @@ pub fn human_trial(
     model: &Model,
     fit: &HumanFit,
     motion: &Table,
-    plates: Option<&Plates>,
+    reactions: Ground,
     filter: Filter,
     header: Vec<String>,
     progress: Option<&dyn Fn(usize, usize)>,
@@ -253,7 +262,7 @@ pub fn human_trial(
             names.join(", ")
         )));
     }
-    if let Some(p) = plates {
+    if let Ground::Plates(p) = &reactions {
         // the human's segments are not OpenSim's bodies: only loads given in
         // ground, with their points, can be placed on them
         if let Some(f) =
@@ -271,9 +280,10 @@ pub fn human_trial(
     }
     let ground = Transform::from_rotation(super::human::ground_to_world());
     let lookup = |b: &str| super::human::human_body_of(model, b).map(|i| (i, Transform::identity()));
-    let estimate = match plates {
-        Some(_) => None,
-        None => Some(super::estimate::EstimateSettings::human(model)?),
+    let (plates, estimate) = match reactions {
+        Ground::Plates(p) => (Some(p), None),
+        Ground::Estimated(None) => (None, Some(super::estimate::EstimateSettings::human(model)?)),
+        Ground::Estimated(Some(e)) => (None, Some(e)),
     };
     let sol =
         run(model, motion, &names, &cols, &map, plates, &lookup, ground, estimate.as_ref(), filter, header, progress)?;

@@ -53,9 +53,31 @@
 //! [output]
 //! trajectory = "trajectory.csv"
 //! stats = "stats.json"
+//!
+//! [motion]                  # a prescribed motion: the run is then its inverse dynamics
+//! gait = { speed = 1.2, cadence = 110.0 }   # the gait pattern (any two of speed, cadence, step_length)
+//! # or one cycle of key frames of the model's coordinates (Model::q_names):
+//! # keyframes = { period = 1.2, times = [0.0, 0.3, 0.6, 0.9], degrees = true,
+//! #               coordinates = { hip_r_1x = [...], knee_r = [...] } }
+//! pelvis_tilt = 10.0        # degrees, anterior
+//! cycles = 1
+//! right_support = [0.0, 0.5]   # the part of each cycle the right leg supports
+//! double_support = 0.15     # both feet down after each change of support, fraction of the cycle
+//!
+//! [[check]]                 # the stated outcome: a statistic of a results column within bounds
+//! name = "supporting hip rise and fall (m)"
+//! column = "support_hip_height"
+//! statistic = "range"       # min, max, mean, range, final, minima_per_cycle
+//! min = 0.02
+//! max = 0.06
 //! ```
 //!
-//! Later sections (motions, reports) join the same file.
+//! A prescribed motion is replayed on the Euler-angle, rigid-spine human
+//! body (`variants = ["euler", "rigid-spine"]`), placed on the ground with
+//! its supporting foot planted (`motion::planted`); `[simulation] rate`
+//! sets its frames per second and `duration` is the motion's (cycles ×
+//! period). `humdyn run` writes `timeseries.csv`/`.sto` and `summary.json`
+//! with the key figures and each check's value and verdict.
 
 use crate::Model;
 use crate::algorithms::{JointLimits, LimitLaw};
@@ -95,6 +117,100 @@ pub struct ScenarioSpec {
     /// The files written.
     #[serde(default)]
     pub output: OutputSpec,
+    /// A prescribed motion (the run is then its inverse dynamics).
+    pub motion: Option<MotionSpec>,
+    /// The stated outcome, as checks on the results' columns.
+    #[serde(default)]
+    pub check: Vec<CheckSpec>,
+}
+
+/// `[motion]`: a prescribed motion of the human body — the gait pattern or
+/// key frames of the model's coordinates — placed on the ground with its
+/// supporting foot planted; the run is its inverse dynamics, with the
+/// ground reactions estimated.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// The gait pattern: any two of `speed` (m/s), `cadence` (steps/min),
+    /// `step_length` (m).
+    pub gait: Option<GaitSpec>,
+    /// Key frames of one cycle.
+    pub keyframes: Option<KeyFramesSpec>,
+    /// Anterior tilt of the pelvis, degrees (default 10).
+    #[serde(default = "default_tilt")]
+    pub pelvis_tilt: f64,
+    /// Number of cycles (default 1).
+    #[serde(default = "default_cycles")]
+    pub cycles: f64,
+    /// The part of each cycle the right leg supports, as fractions of the
+    /// cycle (default `[0.0, 0.5]`: from its heel strike to the left's).
+    #[serde(default = "default_support")]
+    pub right_support: [f64; 2],
+    /// The double support after each change of supporting foot, as a
+    /// fraction of the cycle (default 0.15).
+    #[serde(default = "default_double_support")]
+    pub double_support: f64,
+}
+
+fn default_double_support() -> f64 {
+    0.15
+}
+
+fn default_tilt() -> f64 {
+    10.0
+}
+fn default_cycles() -> f64 {
+    1.0
+}
+fn default_support() -> [f64; 2] {
+    [0.0, 0.5]
+}
+
+/// `[motion] gait = { ... }`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GaitSpec {
+    /// Walking speed, m/s.
+    pub speed: Option<f64>,
+    /// Steps per minute.
+    pub cadence: Option<f64>,
+    /// Step length, m.
+    pub step_length: Option<f64>,
+}
+
+/// `[motion.keyframes]`: the frames of one cycle.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct KeyFramesSpec {
+    /// The cycle's duration, s: the first frame repeats at this time.
+    pub period: f64,
+    /// Frame times within `[0, period)`, s.
+    pub times: Vec<f64>,
+    /// Values in degrees (rotations) rather than radians.
+    #[serde(default)]
+    pub degrees: bool,
+    /// Per model coordinate (`Model::q_names`), one value per frame.
+    pub coordinates: BTreeMap<String, Vec<f64>>,
+}
+
+/// `[[check]]`: a statement of the expected outcome — a statistic of a
+/// results column within bounds.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CheckSpec {
+    /// What is checked, in words.
+    pub name: String,
+    /// The results column.
+    pub column: String,
+    /// `min`, `max`, `mean`, `range` (max − min), `final`, or
+    /// `minima_per_cycle` (the major lows: local minima deeper than half
+    /// the column's range on both sides, per cycle of the motion; a whole
+    /// number of cycles wraps around).
+    pub statistic: String,
+    /// Lower bound, if any.
+    pub min: Option<f64>,
+    /// Upper bound, if any.
+    pub max: Option<f64>,
 }
 
 /// `[body]`: the human model or a model file.
@@ -404,6 +520,10 @@ pub struct Scenario {
     pub settings: Settings,
     /// The files to write.
     pub output: OutputSpec,
+    /// The prescribed motion, when the run is its inverse dynamics.
+    pub motion: Option<crate::motion::PrescribedMotion>,
+    /// The stated outcome's checks.
+    pub checks: Vec<CheckSpec>,
 }
 
 impl Scenario {
@@ -483,6 +603,22 @@ impl Scenario {
                 .into());
             }
         }
+        let motion = spec.motion.as_ref().map(|m| prescribed(&model, m)).transpose()?;
+        for (k, c) in spec.check.iter().enumerate() {
+            const STATS: [&str; 6] = ["min", "max", "mean", "range", "final", "minima_per_cycle"];
+            if !STATS.contains(&c.statistic.as_str()) {
+                return Err(bad(
+                    &format!("check[{k}].statistic"),
+                    format!("\"{}\", expected one of {}", c.statistic, STATS.join(", ")),
+                )
+                .into());
+            }
+            if c.min.is_none() && c.max.is_none() {
+                return Err(
+                    bad(&format!("check[{k}].min"), "give a lower bound (min), an upper bound (max) or both").into()
+                );
+            }
+        }
         Ok(Scenario {
             description: spec.description.clone(),
             expected: spec.expected.clone(),
@@ -492,6 +628,8 @@ impl Scenario {
             forces,
             settings,
             output: spec.output.clone(),
+            motion,
+            checks: spec.check.clone(),
         })
     }
 }
@@ -641,6 +779,97 @@ fn set_named(x: &mut [f64], names: &[String], values: &BTreeMap<String, f64>, ke
         x[k] = *value;
     }
     Ok(())
+}
+
+/// The prescribed motion of `[motion]` on the human `model`.
+fn prescribed(model: &Model, m: &MotionSpec) -> Result<crate::motion::PrescribedMotion, SpecError> {
+    use crate::motion::prescribed::Source;
+    use crate::motion::{GaitParameters, GaitPattern, KeyFrameMotion, KeyFrames};
+    for j in ["root", "hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"] {
+        if model.joint_index(j).is_none() {
+            return Err(bad("motion", format!("a prescribed motion needs the human body (no joint `{j}`)")));
+        }
+    }
+    if !matches!(model.joint(model.joint_index("hip_r").unwrap_or(1)).kind(), crate::model::JointType::Euler { .. })
+        || model
+            .joint_index("waist")
+            .is_none_or(|w| !matches!(model.joint(w).kind(), crate::model::JointType::Euler { .. }))
+    {
+        return Err(bad(
+            "body.human.variants",
+            "a prescribed motion is replayed on the Euler-angle, rigid-spine body: add variants = [\"euler\", \"rigid-spine\"]",
+        ));
+    }
+    let source = match (&m.gait, &m.keyframes) {
+        (Some(g), None) => {
+            let p = GaitParameters { speed: g.speed, cadence: g.cadence, step_length: g.step_length };
+            Source::Gait(Box::new(GaitPattern::new(&p).map_err(|e| bad("motion.gait", e.to_string()))?))
+        }
+        (None, Some(k)) => {
+            if !(k.period.is_finite() && k.period > 0.0) {
+                return Err(bad("motion.keyframes.period", format!("{}, expected a positive duration in s", k.period)));
+            }
+            if let Some(&t) = k.times.iter().find(|&&t| !(0.0..k.period).contains(&t)) {
+                return Err(bad("motion.keyframes.times", format!("{t} s is outside [0, period = {} s)", k.period)));
+            }
+            let q_names = model.q_names();
+            let mut names = vec![];
+            let mut index = vec![];
+            for (name, values) in &k.coordinates {
+                let Some(i) = q_names.iter().position(|n| n == name) else {
+                    return Err(bad(
+                        "motion.keyframes.coordinates",
+                        format!("\"{name}\" is not a coordinate of the model (e.g. hip_r_1x, knee_r, ankle_r)"),
+                    ));
+                };
+                if values.len() != k.times.len() {
+                    return Err(bad(
+                        "motion.keyframes.coordinates",
+                        format!("\"{name}\" has {} values for {} times", values.len(), k.times.len()),
+                    ));
+                }
+                names.push(name.clone());
+                index.push(i);
+            }
+            let scale = if k.degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
+            let mut times = k.times.clone();
+            times.push(k.period);
+            let mut values: Vec<Vec<f64>> =
+                (0..k.times.len()).map(|f| k.coordinates.values().map(|v| v[f] * scale).collect()).collect();
+            if let Some(first) = values.first().cloned() {
+                values.push(first);
+            }
+            let motion = KeyFrameMotion::new(&KeyFrames { names, times, values, periodic: true })
+                .map_err(|e| bad("motion.keyframes", e.to_string()))?;
+            Source::KeyFrames(motion, index)
+        }
+        _ => return Err(bad("motion", "give either `gait` or `keyframes`")),
+    };
+    if !(m.cycles.is_finite() && m.cycles > 0.0) {
+        return Err(bad("motion.cycles", format!("{}, expected a positive number of cycles", m.cycles)));
+    }
+    if !(m.pelvis_tilt.is_finite() && m.pelvis_tilt.abs() <= 45.0) {
+        return Err(bad("motion.pelvis_tilt", format!("{}, expected degrees within ±45", m.pelvis_tilt)));
+    }
+    if !(0.0..0.5).contains(&m.double_support) {
+        return Err(bad(
+            "motion.double_support",
+            format!("{}, expected a fraction of the cycle in [0, 0.5)", m.double_support),
+        ));
+    }
+    if m.right_support.iter().any(|x| !(0.0..=1.0).contains(x)) {
+        return Err(bad(
+            "motion.right_support",
+            format!("{:?}, expected fractions of the cycle in [0, 1]", m.right_support),
+        ));
+    }
+    Ok(crate::motion::PrescribedMotion {
+        source,
+        pelvis_tilt: m.pelvis_tilt.to_radians(),
+        cycles: m.cycles,
+        right_support: m.right_support,
+        double_support: m.double_support,
+    })
 }
 
 fn settings(s: &SimulationSpec) -> Result<Settings, SpecError> {

@@ -11,7 +11,11 @@
 //! - [`keyframes`]: times and per-frame values of named coordinates,
 //!   interpolated by one cubic spline per coordinate;
 //! - [`gait`]: a walking cycle of hip, knee and ankle angles from speed,
-//!   cadence and step length.
+//!   cadence and step length;
+//! - [`planted`]: a joint-space motion of the human body placed on the
+//!   ground with its supporting foot planted;
+//! - [`prescribed`]: a scenario's prescribed motion (gait pattern or key
+//!   frames, pelvis tilt, support phases, cycles).
 //!
 //! ```
 //! use humdyn::motion::{KeyFrames, KeyFrameMotion};
@@ -34,6 +38,8 @@
 pub mod filter;
 pub mod gait;
 pub mod keyframes;
+pub mod planted;
+pub mod prescribed;
 pub mod spline;
 
 pub use filter::{
@@ -42,6 +48,8 @@ pub use filter::{
 };
 pub use gait::{GaitParameters, GaitPattern, GaitTiming};
 pub use keyframes::{KeyFrameMotion, KeyFrames};
+pub use planted::{Planted, plant};
+pub use prescribed::PrescribedMotion;
 pub use spline::{CubicEnd, CubicSpline, QuinticSpline};
 
 /// Why a spline, filter, key-frame motion or gait pattern could not be made

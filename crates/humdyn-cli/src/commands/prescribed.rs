@@ -1,0 +1,230 @@
+//! `humdyn run` of a scenario with a prescribed motion (`[motion]`): the
+//! motion placed on the ground with the supporting foot planted, its
+//! inverse dynamics with the ground reactions estimated, and the results a
+//! person reads — `timeseries.csv`/`.sto`, `summary.json` with the key
+//! figures and the stated outcome checked.
+
+use super::outcome;
+use crate::output::{print_stdout, write_set};
+use anyhow::{Context, Result};
+use humdyn::inverse::Filter;
+use humdyn::inverse::trial::{Ground, HumanFit, human_trial};
+use humdyn::io::scenario::Scenario;
+use humdyn::io::sto::Table;
+use humdyn::motion::PrescribedMotion;
+use serde_json::json;
+use std::path::Path;
+
+/// The time series of a prescribed run: the configuration, the centre of
+/// mass and momenta, the estimated ground reactions and centres of
+/// pressure per foot (`grf_foot_r_x` ...), contact status, the supporting
+/// foot's lift, joint moments, energies and the supporting leg's height.
+fn timeseries(
+    model: &humdyn::Model,
+    planted: &humdyn::motion::Planted,
+    sol: &humdyn::inverse::Solution,
+) -> Result<Table> {
+    let mut labels = vec!["time".to_string()];
+    labels.extend(model.q_names());
+    let k = &sol.kinetics;
+    let col = |name: &str| k.column(name).with_context(|| format!("the inverse dynamics have no `{name}`"));
+    let mut extra: Vec<(String, Vec<f64>)> = vec![];
+    for ax in ["x", "y", "z"] {
+        extra.push((format!("com_{ax}"), col(&format!("com_{ax}"))?));
+    }
+    for what in ["linear_momentum", "angular_momentum"] {
+        for ax in ["x", "y", "z"] {
+            extra.push((format!("{what}_{ax}"), col(&format!("{what}_{ax}"))?));
+        }
+    }
+    for (side, foot) in [("right", "foot_r"), ("left", "foot_l")] {
+        for ax in ["x", "y", "z"] {
+            extra.push((format!("grf_{foot}_{ax}"), col(&format!("{side}_force_{ax}"))?));
+        }
+        let fz = col(&format!("{side}_force_z"))?;
+        for ax in ["x", "y", "z"] {
+            let p = col(&format!("{side}_point_{ax}"))?;
+            extra.push((
+                format!("cop_{foot}_{ax}"),
+                p.iter().zip(&fz).map(|(p, f)| if *f > 1.0 { *p } else { f64::NAN }).collect(),
+            ));
+        }
+        extra.push((format!("contact_{foot}"), fz.iter().map(|f| if *f > 1.0 { 1.0 } else { 0.0 }).collect()));
+    }
+    let total: Vec<f64> = (0..planted.times.len())
+        .map(|f| extra.iter().filter(|(n, _)| n == "grf_foot_r_z" || n == "grf_foot_l_z").map(|(_, v)| v[f]).sum())
+        .collect();
+    extra.push(("grf_total_z".into(), total));
+    // a prescribed motion stands on the ground by its lowest point: nothing
+    // penetrates; the supporting foot's lift says how well the motion fits
+    extra.push(("max_penetration".into(), vec![0.0; planted.times.len()]));
+    extra.push(("support_foot_lift".into(), planted.support_lift.clone()));
+    for (n, l) in sol.generalized.labels.iter().enumerate().skip(1) {
+        if !l.starts_with("pelvis_") {
+            extra.push((l.clone(), sol.generalized.rows.iter().map(|r| r[n]).collect()));
+        }
+    }
+    extra.push(("kinetic_energy".into(), col("kinetic_energy")?));
+    extra.push(("potential_energy".into(), col("potential_energy")?));
+    extra.push(("support_hip_height".into(), planted.support_hip_height.clone()));
+    extra.push(("support_foot".into(), planted.support.iter().map(|&s| s as f64).collect()));
+    labels.extend(extra.iter().map(|(n, _)| n.clone()));
+    let n = planted.times.len().min(sol.generalized.rows.len());
+    let rows = (0..n)
+        .map(|f| {
+            let mut r = vec![planted.times[f]];
+            r.extend_from_slice(&planted.qs[f]);
+            r.extend(extra.iter().map(|(_, v)| v[f]));
+            r
+        })
+        .collect();
+    let mut t = Table::new("humdyn prescribed motion", labels, rows);
+    t.header = sol.generalized.header.clone();
+    Ok(t)
+}
+
+/// The table with NaN replaced by 0.
+fn without_nan(t: &Table) -> Table {
+    let mut out = t.clone();
+    for r in &mut out.rows {
+        for x in r.iter_mut() {
+            if x.is_nan() {
+                *x = 0.0;
+            }
+        }
+    }
+    out
+}
+
+/// Runs the prescribed motion of `scenario` and writes its results into
+/// `outdir`.
+pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir: &Path) -> Result<()> {
+    let model = &scenario.model;
+    let rate = scenario.settings.rate;
+    let planted = motion.frames(model, rate).context("placing the motion on the ground")?;
+    let table =
+        humdyn::inverse::human::human_motion_table(model, &planted.times, &planted.qs).map_err(anyhow::Error::msg)?;
+    let fit = HumanFit { hip_offset: nalgebra::Vector3::zeros(), angle_offsets: vec![] };
+    let header = vec![format!("humdyn_scenario={source}"), "humdyn_motion=prescribed, feet planted".into()];
+    // the supporting foot carries the ground reaction (both feet share it in
+    // double support), on a still ground at height 0
+    let mut settings = humdyn::inverse::estimate::EstimateSettings::human(model)?;
+    settings.ground_height = Some(0.0);
+    settings.ground_velocity = Some(nalgebra::Vector3::zeros());
+    settings.contacts = Some(
+        planted
+            .support
+            .iter()
+            .zip(&planted.double_support)
+            .map(|(&s, &both)| vec![both || s == 0, both || s == 1])
+            .collect(),
+    );
+    let filter = Filter::Butterworth { cutoff: 6.0, order: 2 };
+    let (sol, _) = human_trial(model, &fit, &table, Ground::Estimated(Some(settings)), filter, header, None)
+        .context("inverse dynamics of the prescribed motion")?;
+    let ts = timeseries(model, &planted, &sol)?;
+    let checked = outcome::check(&ts, &scenario.checks, motion.cycles);
+    let weight = model.total_mass() * model.gravity().norm();
+    let fz: Vec<f64> = ts
+        .rows
+        .iter()
+        .map(|r| {
+            let i = |n: &str| ts.index(n).map_or(0.0, |k| r[k]);
+            i("grf_foot_r_z") + i("grf_foot_l_z")
+        })
+        .collect();
+    let h = &planted.support_hip_height;
+    let (hlo, hhi) = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let x0 = planted.qs.first().map_or(0.0, |q| q[0]);
+    let x1 = planted.qs.last().map_or(0.0, |q| q[0]);
+    let duration = motion.duration();
+    let summary = json!({
+        "scenario": source,
+        "description": scenario.description,
+        "expected": scenario.expected,
+        "kind": "prescribed motion: inverse dynamics, ground reactions estimated",
+        "model": model.name(),
+        "mass_kg": model.total_mass(),
+        "duration_s": duration,
+        "cycles": motion.cycles,
+        "cycle_s": motion.period(),
+        "frames": ts.rows.len(),
+        "figures": {
+            "forward_speed_m_per_s": (x1 - x0) / duration,
+            "support_hip_height_min_m": hlo,
+            "support_hip_height_max_m": hhi,
+            "support_hip_height_range_m": hhi - hlo,
+            "peak_vertical_grf_bw": fz.iter().cloned().fold(0.0, f64::max) / weight,
+            "support_foot_max_lift_m": planted.max_support_lift(),
+            "root_residual_force_rms_n": sol.residuals.force_rms,
+            "root_residual_moment_rms_nm": sol.residuals.moment_rms,
+        },
+        "outcome": outcome::to_json(&checked),
+        "outputs": [],
+    });
+    // the figures, as SVG and PNG
+    let options = crate::figures::Options::standard(&ts.labels, Some(weight));
+    let figures = crate::figures::table_figures(&ts, &options)?;
+    let mut names: Vec<String> = vec![];
+    let mut files: Vec<(String, Vec<u8>)> = vec![
+        ("timeseries.csv".into(), ts.to_csv().into_bytes()),
+        // OpenSim's storage files hold 0 where a centre of pressure is
+        // undefined (the CSV keeps NaN)
+        ("timeseries.sto".into(), without_nan(&ts).to_sto().into_bytes()),
+    ];
+    for f in &figures {
+        files.push((format!("{}.svg", f.name), f.svg.clone().into_bytes()));
+        files.push((format!("{}.png", f.name), f.png(1600)?));
+        names.push(f.name.clone());
+    }
+    let mut summary = summary;
+    summary["figures_written"] = json!(names);
+    summary["outputs"] =
+        json!(files.iter().map(|(n, _)| n.clone()).chain(["summary.json".to_string()]).collect::<Vec<_>>());
+    files.push(("summary.json".into(), serde_json::to_string_pretty(&summary)?.into_bytes()));
+    // the scene for the 3D view: the planted frames, the feet's reactions
+    // at their centres of pressure, the centre of mass
+    let column = |n: &str| ts.column(n).unwrap_or_default();
+    let tracks = ["foot_r", "foot_l"]
+        .iter()
+        .map(|foot| {
+            let xyz = |what: &str| -> Vec<[f64; 3]> {
+                let (x, y, z) = (
+                    column(&format!("{what}_{foot}_x")),
+                    column(&format!("{what}_{foot}_y")),
+                    column(&format!("{what}_{foot}_z")),
+                );
+                x.iter().zip(&y).zip(&z).map(|((a, b), c)| [*a, *b, *c]).collect()
+            };
+            crate::report::scene::ForceTrack { name: foot.to_string(), point: xyz("cop"), force: xyz("grf") }
+        })
+        .collect();
+    let com: Vec<[f64; 3]> =
+        column("com_x").iter().zip(column("com_y")).zip(column("com_z")).map(|((a, b), c)| [*a, b, c]).collect();
+    let scene = crate::report::scene::Scene::from_frames(model, &planted.times, &planted.qs, tracks, Some(com))
+        .map_err(anyhow::Error::msg)?;
+    files.push(("scene.json".into(), scene.to_json().into_bytes()));
+    let borrowed: Vec<(&str, Vec<u8>)> = files.iter().map(|(n, b)| (n.as_str(), b.clone())).collect();
+    write_set(outdir, &borrowed, &[])?;
+    let report = super::view::write(outdir)?;
+    let mut text = format!(
+        "{}: {} cycle(s) of {:.3} s, {} frames, {:.2} m/s; supporting hip {:.3}–{:.3} m\nwrote {}/timeseries.csv, timeseries.sto, summary.json, the figures, report.html and animation.gltf\n",
+        model.name(),
+        motion.cycles,
+        motion.period(),
+        ts.rows.len(),
+        (x1 - x0) / duration,
+        hlo,
+        hhi,
+        outdir.display()
+    );
+    text.push_str(&format!("report: {}\n", report.display()));
+    if !checked.is_empty() {
+        text.push_str(&format!(
+            "outcome {}:\n{}",
+            if checked.iter().all(|c| c.passed) { "met" } else { "NOT MET" },
+            outcome::lines(&checked)
+        ));
+    }
+    print_stdout(&text)
+}

@@ -1,0 +1,66 @@
+//! The shipped scenarios run and meet the outcome they state; scenario
+//! files with a prescribed motion give errors that name the key and line.
+
+use serde_json::Value;
+
+mod common;
+
+use common::{fails, s, succeeds, tmp};
+
+#[test]
+fn the_square_dance_walking_step_meets_its_stated_outcome() {
+    let out = tmp("square_dance");
+    let stdout =
+        String::from_utf8(succeeds(&["run", "scenarios/square-dance-walking-step.toml", "-o", s(&out)]).stdout)
+            .unwrap();
+    assert!(stdout.contains("outcome met"), "{stdout}");
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"]["met"], true, "{summary:#}");
+    let checks = summary["outcome"]["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 4);
+    assert!(checks.iter().all(|c| c["passed"] == true));
+    let range = summary["figures"]["support_hip_height_range_m"].as_f64().unwrap();
+    assert!((0.02..=0.06).contains(&range), "{range}");
+    let speed = summary["figures"]["forward_speed_m_per_s"].as_f64().unwrap();
+    assert!((0.8..1.2).contains(&speed), "{speed}");
+    // the columns a biomechanist reads
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+    for c in [
+        "time",
+        "com_x",
+        "com_z",
+        "grf_foot_r_z",
+        "cop_foot_l_x",
+        "linear_momentum_x",
+        "angular_momentum_z",
+        "max_penetration",
+        "support_hip_height",
+        "knee_r_moment",
+        "hip_l_1x_moment",
+        "contact_foot_r",
+        "kinetic_energy",
+    ] {
+        assert!(header.split(',').any(|h| h == c), "no column {c}");
+    }
+    assert!(std::fs::read_to_string(out.join("timeseries.sto")).unwrap().contains("endheader"));
+}
+
+#[test]
+fn prescribed_motion_keys_are_checked_with_their_lines() {
+    let base = std::fs::read_to_string(common::repo().join("scenarios/square-dance-walking-step.toml")).unwrap();
+    let cases = [
+        (base.replace("cycles = 1", "cycles = 1\nsway = 2"), "unknown field `sway`"),
+        (base.replace("statistic = \"range\"", "statistic = \"median\""), "check[0].statistic"),
+        (base.replace("variants = [\"euler\", \"rigid-spine\"]", "variants = []"), "body.human.variants"),
+        (base.replace("period = 1.2", "period = -1.0"), "motion.keyframes.period"),
+        (base.replace("knee_r = [", "knee_x = ["), "\"knee_x\" is not a coordinate"),
+    ];
+    for (k, (text, expected)) in cases.iter().enumerate() {
+        let path = tmp(&format!("bad_scenario_{k}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let e = fails(&["run", s(&path), "-o", s(&tmp("bad_out"))]);
+        assert!(e.contains(expected), "case {k}: expected `{expected}` in: {e}");
+        assert!(e.contains(&format!("bad_scenario_{k}.toml:")), "case {k}: the error names the file: {e}");
+    }
+}

@@ -1,0 +1,120 @@
+//! A prescribed motion of the human body for a scenario: joint angles from
+//! the gait pattern or from key frames of the model's own coordinates, a
+//! pelvis tilt, which leg supports when, and how many cycles — turned into
+//! planted frames ([`super::planted`]).
+
+use super::{GaitPattern, KeyFrameMotion, MotionError, Planted, plant};
+use crate::Model;
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// Where the joint angles come from.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// The parametric gait pattern (hips, knees, ankles).
+    Gait(Box<GaitPattern>),
+    /// Key frames of model coordinates: the motion and the q index of each
+    /// of its columns.
+    KeyFrames(KeyFrameMotion, Vec<usize>),
+}
+
+/// A prescribed motion, ready to place on the ground.
+#[derive(Clone, Debug)]
+pub struct PrescribedMotion {
+    /// The joint angles.
+    pub source: Source,
+    /// Anterior tilt of the pelvis from the standing pose, rad.
+    pub pelvis_tilt: f64,
+    /// Number of cycles.
+    pub cycles: f64,
+    /// The part of each cycle the right leg supports, as fractions
+    /// `[start, end)` of the cycle; the left supports the rest.
+    pub right_support: [f64; 2],
+    /// The double support after each change of supporting foot, as a
+    /// fraction of the cycle.
+    pub double_support: f64,
+}
+
+impl PrescribedMotion {
+    /// The cycle's duration, s.
+    pub fn period(&self) -> f64 {
+        match &self.source {
+            Source::Gait(g) => g.stride_time(),
+            Source::KeyFrames(k, _) => k.duration(),
+        }
+    }
+
+    /// The whole motion's duration, s.
+    pub fn duration(&self) -> f64 {
+        self.period() * self.cycles
+    }
+
+    /// The supporting foot at `t` (0 right, 1 left).
+    pub fn support(&self, t: f64) -> usize {
+        let phase = (t / self.period()).rem_euclid(1.0);
+        let [a, b] = self.right_support;
+        let right = if a <= b { phase >= a && phase < b } else { phase >= a || phase < b };
+        usize::from(!right)
+    }
+
+    /// The frames at `rate` (Hz) over the whole motion, placed on the
+    /// ground at height 0 with the supporting foot planted.
+    pub fn frames(&self, model: &Model, rate: f64) -> Result<Planted, MotionError> {
+        let n = (self.duration() * rate).round().max(2.0) as usize;
+        let times: Vec<f64> = (0..=n).map(|k| k as f64 * self.duration() / n as f64).collect();
+        let idx = |j: &str| model.joint_index(j).map(|b| model.idx_q(b));
+        let legs: Option<Vec<[usize; 3]>> = ["r", "l"]
+            .iter()
+            .map(|s| Some([idx(&format!("hip_{s}"))?, idx(&format!("knee_{s}"))?, idx(&format!("ankle_{s}"))?]))
+            .collect();
+        let root = idx("root");
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), self.pelvis_tilt);
+        let mut buf = vec![0.0; 6];
+        let (mut vd, mut ad) = (vec![0.0; 6], vec![0.0; 6]);
+        let mut kq = vec![];
+        plant(
+            model,
+            &times,
+            0.0,
+            |t, q| {
+                match &self.source {
+                    Source::Gait(g) => {
+                        let legs = legs.as_ref().ok_or(MotionError::OutOfRange {
+                            argument: "model",
+                            value: f64::NAN,
+                            expected: "the human body's hip, knee and ankle joints".into(),
+                        })?;
+                        g.eval(t, &mut buf, &mut vd, &mut ad)?;
+                        // flexion, knee flexion, dorsiflexion → the human's signs
+                        for (k, [hip, knee, ankle]) in legs.iter().enumerate() {
+                            q[*hip] = -buf[3 * k];
+                            q[*knee] = buf[3 * k + 1];
+                            q[*ankle] = -buf[3 * k + 2];
+                        }
+                    }
+                    Source::KeyFrames(m, index) => {
+                        kq.resize(index.len(), 0.0);
+                        let (mut v, mut a) = (vec![0.0; index.len()], vec![0.0; index.len()]);
+                        let period = m.duration();
+                        m.eval(m.start_time() + t.rem_euclid(period), &mut kq, &mut v, &mut a)?;
+                        for (&i, &x) in index.iter().zip(&kq) {
+                            q[i] = x;
+                        }
+                    }
+                }
+                if let Some(r) = root {
+                    let base = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                        q[r + 3],
+                        q[r + 4],
+                        q[r + 5],
+                        q[r + 6],
+                    ));
+                    let turned = tilt * base;
+                    q[r + 3..r + 7].copy_from_slice(&[turned.w, turned.i, turned.j, turned.k]);
+                }
+                Ok(())
+            },
+            |t| Some(self.support(t)),
+            self.double_support * self.period(),
+        )
+    }
+}
