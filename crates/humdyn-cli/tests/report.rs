@@ -331,7 +331,7 @@ fn a_somersault_in_flight_as_a_report_in_a_browser() {
     let out = fresh("somersault");
     let scenario_path = repo().join("scenarios/somersault-flight.toml");
     succeeds(&["run", s(&scenario_path), "-o", s(&out)]);
-    let (columns, rows) = read_csv(&out.join("trajectory.csv"));
+    let (columns, rows) = read_csv(&out.join("timeseries.csv"));
     let model = the_human();
     let scene = Scene::from_recording(&model, &columns, &rows, None).unwrap();
 
@@ -434,7 +434,7 @@ integrator = "bdf"
     )
     .unwrap();
     succeeds(&["run", s(&scenario), "-o", s(&out)]);
-    let (columns, rows) = read_csv(&out.join("trajectory.csv"));
+    let (columns, rows) = read_csv(&out.join("timeseries.csv"));
     let model = the_human();
     let scene = Scene::from_recording(&model, &columns, &rows, Some((0.0, [0.0, 0.0, 1.0]))).unwrap();
     assert_eq!((rows.len(), scene.len()), (61, 31), "100 Hz becomes 50 frames a second");

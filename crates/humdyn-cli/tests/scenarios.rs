@@ -47,6 +47,27 @@ fn the_square_dance_walking_step_meets_its_stated_outcome() {
 }
 
 #[test]
+fn every_shipped_scenario_meets_its_stated_outcome() {
+    let mut names: Vec<String> = std::fs::read_dir(common::repo().join("scenarios"))
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 3, "{names:?}");
+    for name in &names {
+        let out = tmp(&format!("shipped_{name}"));
+        succeeds(&["run", &format!("scenarios/{name}"), "-o", s(&out)]);
+        let summary: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(summary["outcome"]["met"], true, "{name}: {:#}", summary["outcome"]);
+        for f in ["report.html", "animation.gltf", "scene.json"] {
+            assert!(out.join(f).exists(), "{name}: no {f}");
+        }
+        println!("{name}: {} checks met", summary["outcome"]["checks"].as_array().map_or(0, Vec::len));
+    }
+}
+
+#[test]
 fn prescribed_motion_keys_are_checked_with_their_lines() {
     let base = std::fs::read_to_string(common::repo().join("scenarios/square-dance-walking-step.toml")).unwrap();
     let cases = [

@@ -160,7 +160,7 @@ fn scenario_files_run_and_bad_ones_name_key_and_line() {
     let dir = tmp("somersault");
     let e = ok(&["run", "scenarios/somersault-flight.toml", "-o", s(&dir)]);
     assert!(e.contains("expected:"), "{e}");
-    let (header, rows) = read_csv(&dir.join("trajectory.csv"));
+    let (header, rows) = read_csv(&dir.join("timeseries.csv"));
     let stats: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
     assert!(stats["reparameterizations"].as_u64().unwrap() > 0);
     assert!(stats["max_constraint_drift"].as_f64().unwrap() < 1e-8);
@@ -224,7 +224,7 @@ fn a_scenario_with_ground_contact_writes_reactions_and_the_contact_timeline() {
         "coordinates = { root_z = 1.0 }",
         "[environment]\nfeet = true\n[simulation]\nduration = 0.3\n",
     );
-    let (header, rows) = read_csv(&out.join("trajectory.csv"));
+    let (header, rows) = read_csv(&out.join("timeseries.csv"));
     for c in ["grf_foot_r_z", "cop_foot_l_x", "free_moment_foot_r", "contact_heel_r", "max_penetration"] {
         assert!(header.iter().any(|h| h == c), "no column `{c}`");
     }
@@ -261,7 +261,7 @@ rate = 200.0
 "#,
     );
     assert!(printed.contains("impacts"), "{printed}");
-    let (header, rows) = read_csv(&out.join("trajectory.csv"));
+    let (header, rows) = read_csv(&out.join("timeseries.csv"));
     let gz = header.iter().position(|h| h == "grip_bar_z").expect("grip column");
     assert!(rows[0][gz] > 100.0, "the grip holds the body up: {}", rows[0][gz]);
     let stats: Value = serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();

@@ -117,13 +117,14 @@ pub fn lines(checked: &[Checked]) -> String {
             (None, Some(b)) => format!("≤ {b}"),
             (None, None) => String::new(),
         };
+        let value =
+            if c.value != 0.0 && c.value.abs() < 1e-3 { format!("{:.3e}", c.value) } else { format!("{:.4}", c.value) };
         s.push_str(&format!(
-            "  [{}] {}: {} of {} = {:.4} ({bounds})\n",
+            "  [{}] {}: {} of {} = {value} ({bounds})\n",
             if c.passed { "met" } else { "NOT MET" },
             c.spec.name,
             c.spec.statistic,
             c.spec.column,
-            c.value
         ));
     }
     s

@@ -140,9 +140,45 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     }
     let (csv, stats) = (args.output.join(&scenario.output.trajectory), args.output.join(&scenario.output.stats));
     let expected = scenario.expected.clone();
+    let checks = scenario.checks.clone();
+    let description = scenario.description.clone();
     let (model, outcome) = execute(scenario, &args.scenario.display().to_string(), &csv, &stats)?;
-    // the 3D view and the report beside the results
+    // the samples as an OpenSim storage file too, and the stated outcome
     let rows: Vec<Vec<f64>> = outcome.recording.rows().map(<[f64]>::to_vec).collect();
+    let mut table =
+        humdyn::io::sto::Table::new("humdyn simulation", outcome.recording.columns().to_vec(), rows.clone());
+    table.header = vec![format!("humdyn_scenario={}", args.scenario.display())];
+    for r in &mut table.rows {
+        for x in r.iter_mut() {
+            if x.is_nan() {
+                *x = 0.0;
+            }
+        }
+    }
+    let checked = super::outcome::check(
+        &humdyn::io::sto::Table::new("", outcome.recording.columns().to_vec(), rows.clone()),
+        &checks,
+        1.0,
+    );
+    let stats_value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats)?)?;
+    let summary = serde_json::json!({
+        "scenario": args.scenario.display().to_string(),
+        "description": description,
+        "expected": expected,
+        "kind": "forward simulation",
+        "statistics": stats_value,
+        "outcome": super::outcome::to_json(&checked),
+    });
+    write_atomic(&args.output.join("timeseries.sto"), table.to_sto().as_bytes())?;
+    write_atomic(&args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    if !checked.is_empty() {
+        eprint!(
+            "outcome {}:\n{}",
+            if checked.iter().all(|c| c.passed) { "met" } else { "NOT MET" },
+            super::outcome::lines(&checked)
+        );
+    }
+    // the 3D view and the report beside the results
     let scene = crate::report::scene::Scene::from_recording(&model, outcome.recording.columns(), &rows, None)
         .map_err(anyhow::Error::msg)?;
     write_atomic(&args.output.join("scene.json"), scene.to_json().as_bytes())?;

@@ -51,7 +51,7 @@
 //! step = 1e-4               # s, semi-implicit Euler only
 //!
 //! [output]
-//! trajectory = "trajectory.csv"
+//! trajectory = "timeseries.csv"
 //! stats = "stats.json"
 //!
 //! [motion]                  # a prescribed motion: the run is then its inverse dynamics
@@ -483,7 +483,7 @@ pub struct OutputSpec {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec { trajectory: "trajectory.csv".into(), stats: "stats.json".into() }
+        OutputSpec { trajectory: "timeseries.csv".into(), stats: "stats.json".into() }
     }
 }
 
