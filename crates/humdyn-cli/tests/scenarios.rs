@@ -85,3 +85,39 @@ fn prescribed_motion_keys_are_checked_with_their_lines() {
         assert!(e.contains(&format!("bad_scenario_{k}.toml:")), "case {k}: the error names the file: {e}");
     }
 }
+
+#[test]
+fn ctrl_c_ends_a_run_with_the_results_so_far_marked_partial() {
+    // the somersault made long enough to interrupt
+    let text = std::fs::read_to_string(common::repo().join("scenarios/somersault-flight.toml"))
+        .unwrap()
+        .replace("duration = 0.8", "duration = 60.0");
+    let path = tmp("long_somersault.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = tmp("interrupted");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_humdyn"))
+        .args(["run", s(&path), "-o", s(&out)])
+        .current_dir(common::repo())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // once the run has started (its description printed), interrupt it
+    use std::io::BufRead;
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut err = String::new();
+    stderr.read_line(&mut err).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(800));
+    let sent = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let status = child.wait().unwrap();
+    std::io::Read::read_to_string(&mut stderr, &mut err).unwrap();
+    assert!(status.success(), "the interrupted run ends cleanly: {err}");
+    assert!(err.contains("interrupted at t ="), "{err}");
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["partial"], true);
+    let stopped = summary["statistics"]["stopped_at_s"].as_f64().unwrap();
+    assert!(stopped > 0.0 && stopped < 60.0, "{stopped}");
+    let rows = std::fs::read_to_string(out.join("timeseries.csv")).unwrap().lines().count() - 1;
+    assert!(rows >= 1 && (rows as f64) <= stopped * 200.0 + 2.0, "{rows} samples up to {stopped} s");
+    assert!(out.join("report.html").exists());
+}

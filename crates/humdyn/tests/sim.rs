@@ -613,3 +613,46 @@ fn body_coordinates_run_through_violent_limit_impacts() {
     assert!(out.limit_events > 20);
     assert!(out.max_constraint_drift < 1e-10);
 }
+
+#[test]
+fn a_run_stopped_by_its_flag_keeps_the_samples_so_far() {
+    use humdyn::sim::simulate_with_stop;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let model = humdyn::human::human(&humdyn::human::HumanOptions::new(1.75, 70.0, humdyn::human::Sex::Male)).unwrap();
+    let q0 = model.pose("standing").unwrap().to_vec();
+    let v0 = vec![0.0; model.nv()];
+    let settings = humdyn::sim::Settings { duration: 2.0, ..Default::default() };
+    let stop = AtomicBool::new(false);
+    let mut steps = 0;
+    let out = simulate_with_stop(
+        &model,
+        humdyn::sim::JointForces::new(&model),
+        &settings,
+        &q0,
+        &v0,
+        &mut |_| {
+            steps += 1;
+            if steps == 20 {
+                stop.store(true, Ordering::Relaxed);
+            }
+        },
+        &stop,
+    )
+    .unwrap();
+    let t = out.stopped_at.expect("stopped");
+    assert!(t > 0.0 && t < 2.0, "{t}");
+    assert_eq!(out.stats.steps, 20, "stopped after the step that raised the flag");
+    let last = out.recording.rows().last().unwrap()[0];
+    assert!(last <= t + 1e-12, "samples up to the stop: {last} vs {t}");
+    // run to the end, none
+    let full = humdyn::sim::simulate(
+        &model,
+        humdyn::sim::JointForces::new(&model),
+        &Settings { duration: 0.05, ..Default::default() },
+        &q0,
+        &v0,
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(full.stopped_at.is_none());
+}

@@ -11,7 +11,7 @@ use humdyn::io::scenario::{
     BodySpec, ForcesSpec, InitialSpec, ResolveError, Scenario, ScenarioSpec, SimulationSpec, SpecError,
 };
 use humdyn::model::Layout;
-use humdyn::sim::{Outcome, Progress, Settings, simulate};
+use humdyn::sim::{Outcome, Progress, Settings, simulate_with_stop};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -166,6 +166,7 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
         "description": description,
         "expected": expected,
         "kind": "forward simulation",
+        "partial": stats_value["partial"],
         "statistics": stats_value,
         "outcome": super::outcome::to_json(&checked),
     });
@@ -210,12 +211,22 @@ fn execute(scenario: Scenario, source: &str, csv: &Path, stats_path: &Path) -> R
             ));
         }
     };
-    let outcome = simulate(&model, forces, &settings, &q0, &v0, &mut report);
+    // Ctrl-C ends the run after the step under way: the results so far are
+    // written, marked partial
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    let outcome = simulate_with_stop(&model, forces, &settings, &q0, &v0, &mut report, &stop);
     bar.finish_and_clear();
     let outcome = outcome?;
     let wall = start.elapsed().as_secs_f64();
     write_atomic(csv, outcome.recording.to_csv().as_bytes())?;
-    let stats = stats_json(&model, &settings, source, &outcome, wall);
+    let mut stats = stats_json(&model, &settings, source, &outcome, wall);
+    stats["partial"] = serde_json::json!(outcome.stopped_at.is_some());
+    if let Some(t) = outcome.stopped_at {
+        stats["stopped_at_s"] = serde_json::json!(t);
+        eprintln!("interrupted at t = {t:.4} s: the results so far are written, marked partial");
+    }
     write_atomic(stats_path, serde_json::to_string_pretty(&stats)?.as_bytes())?;
     eprintln!("{}", summary(&stats));
     eprintln!("wrote {} ({} samples) and {}", csv.display(), outcome.recording.len(), stats_path.display());

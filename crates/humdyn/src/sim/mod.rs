@@ -28,5 +28,5 @@ pub use recorder::Recording;
 pub use reduced::ReducedSystem;
 pub use run::{
     ContactEvent, Formulation, Handled, Impact, ImpulseAt, IntegratorKind, Outcome, Progress, Settings, SimError,
-    Simulated, simulate,
+    Simulated, simulate, simulate_with_stop,
 };

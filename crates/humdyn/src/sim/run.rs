@@ -15,6 +15,7 @@ use crate::integrate::{
 use crate::maximal::{BodyCoordinates, BodyDae, BodyOde};
 use crate::model::Model;
 use nalgebra::Vector3;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The equations of motion simulated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -211,6 +212,9 @@ pub struct Outcome {
     pub contact_events: Vec<ContactEvent>,
     /// Every impact of rigid contacts, in time order.
     pub impacts: Vec<Impact>,
+    /// The time the run was stopped at before its end (by
+    /// [`simulate_with_stop`]'s flag), `None` when it ran to the end.
+    pub stopped_at: Option<f64>,
 }
 
 /// An impact: rigid contacts closing, the velocities jumping.
@@ -408,6 +412,21 @@ pub fn simulate(
     v0: &[f64],
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Outcome, SimError> {
+    simulate_with_stop(model, forces, settings, q0, v0, progress, &AtomicBool::new(false))
+}
+
+/// [`simulate`], stopping after the step during which `stop` becomes true
+/// (set from a signal handler, another thread, or `progress`): the outcome
+/// then holds the samples so far and [`Outcome::stopped_at`].
+pub fn simulate_with_stop(
+    model: &Model,
+    forces: JointForces,
+    settings: &Settings,
+    q0: &[f64],
+    v0: &[f64],
+    progress: &mut dyn FnMut(&Progress),
+    stop: &AtomicBool,
+) -> Result<Outcome, SimError> {
     settings.check()?;
     model.check_configuration("q", q0, crate::model::QUATERNION_TOLERANCE)?;
     model.check_len("v", v0.len(), true)?;
@@ -419,17 +438,17 @@ pub fn simulate(
         (Formulation::Reduced, IntegratorKind::Bdf) => {
             let mut sys = Explicit::new(Mechanical(reduced(model, forces, settings)));
             let mut int = Bdf::new(BdfOptions { tolerances: tol, ..Default::default() });
-            drive(&mut sys, &mut int, settings, &q, v0, progress)
+            drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
         }
         (Formulation::Reduced, IntegratorKind::Rk45) => {
             let mut sys = Mechanical(reduced(model, forces, settings));
             let mut int = Dopri5::new(Dopri5Options { tolerances: tol, ..Default::default() });
-            drive(&mut sys, &mut int, settings, &q, v0, progress)
+            drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
         }
         (Formulation::Reduced, IntegratorKind::SemiImplicit) => {
             let mut sys = reduced(model, forces, settings);
             let mut int = SemiImplicitEuler::new(settings.step);
-            drive(&mut sys, &mut int, settings, &q, v0, progress)
+            drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
         }
         (Formulation::Body, _) if forces.contacts.as_ref().is_some_and(|c| c.has_constraints()) => {
             Err(SimError::Environment(
@@ -443,17 +462,17 @@ pub fn simulate(
                     let mut sys = BodyDae::new(body);
                     let tolerances = Tolerances { rtol: settings.rtol, atol: sys.absolute_tolerances(settings.atol) };
                     let mut int = Bdf::new(BdfOptions { tolerances, ..Default::default() });
-                    drive(&mut sys, &mut int, settings, &q, v0, progress)
+                    drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
                 }
                 IntegratorKind::Rk45 => {
                     let mut sys = Mechanical(BodyOde::new(body));
                     let mut int = Dopri5::new(Dopri5Options { tolerances: tol, ..Default::default() });
-                    drive(&mut sys, &mut int, settings, &q, v0, progress)
+                    drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
                 }
                 IntegratorKind::SemiImplicit => {
                     let mut sys = BodyOde::new(body);
                     let mut int = SemiImplicitEuler::new(settings.step);
-                    drive(&mut sys, &mut int, settings, &q, v0, progress)
+                    drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
                 }
             }
         }
@@ -530,6 +549,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
     q0: &[f64],
     v0: &[f64],
     progress: &mut dyn FnMut(&Progress),
+    halt: &AtomicBool,
 ) -> Result<Outcome, SimError> {
     let model = sys.model().clone();
     let (t0, t_end) = (0.0, settings.duration);
@@ -559,6 +579,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
     let mut next_break = 0usize;
     let mut t = t0;
     let mut y = vec![0.0; y0.len()];
+    let mut stopped_at = None;
     while t < t_end {
         while next_break < breaks.len() && breaks[next_break] <= t {
             next_break += 1;
@@ -607,6 +628,10 @@ fn drive<S: Simulated, I: Integrator<S>>(
             steps: stats.steps,
             rejected_steps: stats.rejected_steps + stats.convergence_failures,
         });
+        if t < t_end && halt.load(Ordering::Relaxed) {
+            stopped_at = Some(t);
+            break;
+        }
     }
     Ok(Outcome {
         recording: out.recorder.recording,
@@ -616,6 +641,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
         reparameterizations,
         contact_events,
         impacts,
+        stopped_at,
     })
 }
 
