@@ -77,6 +77,14 @@ fn prescribed_motion_keys_are_checked_with_their_lines() {
         (base.replace("period = 1.2", "period = -1.0"), "motion.keyframes.period"),
         (base.replace("knee_r = [", "knee_x = ["), "\"knee_x\" is not a coordinate"),
     ];
+    let tramp = std::fs::read_to_string(common::repo().join("scenarios/trampoline.toml")).unwrap();
+    let cases: Vec<(String, &str)> = cases
+        .into_iter()
+        .chain([
+            (tramp.replace("mass = 5.0", "mass = -5.0"), "environment.trampoline.mass"),
+            (tramp.replace("height = 0.0 }", "height = 0.0, springs = 4 }"), "unknown field `springs`"),
+        ])
+        .collect();
     for (k, (text, expected)) in cases.iter().enumerate() {
         let path = tmp(&format!("bad_scenario_{k}.toml"));
         std::fs::write(&path, text).unwrap();

@@ -57,8 +57,9 @@ fn minima(x: &[f64], depth: f64, periodic: bool) -> usize {
         .count()
 }
 
-/// The statistic `name` of column `x`, with `cycles` the motion's cycles.
-fn statistic(name: &str, x: &[f64], cycles: f64) -> f64 {
+/// The statistic `name` of column `x`, with `cycles` the motion's cycles
+/// (`None`: not a cyclic motion — minima over the whole run).
+fn statistic(name: &str, x: &[f64], cycles: Option<f64>) -> f64 {
     let finite: Vec<f64> = x.iter().cloned().filter(|v| v.is_finite()).collect();
     if finite.is_empty() {
         return f64::NAN;
@@ -70,17 +71,21 @@ fn statistic(name: &str, x: &[f64], cycles: f64) -> f64 {
         "mean" => finite.iter().sum::<f64>() / finite.len() as f64,
         "range" => hi - lo,
         "final" => finite[finite.len() - 1],
-        "minima_per_cycle" => {
-            let periodic = cycles >= 1.0 && cycles.fract() == 0.0;
-            minima(&finite, 0.5 * (hi - lo), periodic) as f64 / cycles.max(1e-9)
-        }
+        "minima_per_cycle" => match cycles {
+            Some(c) => {
+                let periodic = c >= 1.0 && c.fract() == 0.0;
+                minima(&finite, 0.5 * (hi - lo), periodic) as f64 / c.max(1e-9)
+            }
+            None => minima(&finite, 0.5 * (hi - lo), false) as f64,
+        },
         _ => f64::NAN,
     }
 }
 
-/// Evaluates every check on `table` (`cycles`: the motion's, for the
-/// per-cycle statistics).
-pub fn check(table: &Table, checks: &[CheckSpec], cycles: f64) -> Vec<Checked> {
+/// Evaluates every check on `table` (`cycles`: a cyclic motion's number of
+/// cycles, for the per-cycle statistics; `None` for a run that is not
+/// cyclic, whose `minima_per_cycle` counts the lows of the whole run).
+pub fn check(table: &Table, checks: &[CheckSpec], cycles: Option<f64>) -> Vec<Checked> {
     checks
         .iter()
         .map(|c| {

@@ -123,7 +123,7 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     let (sol, _) = human_trial(model, &fit, &table, Ground::Estimated(Some(settings)), filter, header, None)
         .context("inverse dynamics of the prescribed motion")?;
     let ts = timeseries(model, &planted, &sol)?;
-    let checked = outcome::check(&ts, &scenario.checks, motion.cycles);
+    let checked = outcome::check(&ts, &scenario.checks, Some(motion.cycles));
     let weight = model.total_mass() * model.gravity().norm();
     let fz: Vec<f64> = ts
         .rows

@@ -158,7 +158,7 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     let checked = super::outcome::check(
         &humdyn::io::sto::Table::new("", outcome.recording.columns().to_vec(), rows.clone()),
         &checks,
-        1.0,
+        None,
     );
     let stats_value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats)?)?;
     let summary = serde_json::json!({

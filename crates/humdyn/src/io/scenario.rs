@@ -35,6 +35,7 @@
 //! contact = { stiffness = 2.4e5, exponent = 1.5, dissipation = 3.0, friction = 0.8 }   # see contact::law
 //! # or rigid contacts with impacts (reduced formulation; not with segments):
 //! # rigid = { restitution = 0.0, friction = 0.8, capture_velocity = 0.01 }
+//! # trampoline = { mass = 5.0, stiffness = 5e3, damping = 50.0, height = 1.0 }  # the feet land on its bed
 //!
 //! [[environment.handhold]]  # a hand closed on a bar where the site is at the start
 //! site = "palm_r"
@@ -319,6 +320,50 @@ pub struct EnvironmentSpec {
     pub rigid: Option<RigidLaw>,
     /// Handholds: sites gripping a fixed bar.
     pub handhold: Vec<HandholdSpec>,
+    /// A trampoline bed the feet land on (instead of the ground).
+    pub trampoline: Option<TrampolineSpec>,
+}
+
+/// `[environment] trampoline = { ... }`: a bed of moving mass on springs
+/// (`contact::TrampolineBed`; omitted keys take its defaults: 5 kg, 5 kN/m,
+/// 50 N·s/m, surface at 1 m).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrampolineSpec {
+    /// Moving mass, kg.
+    pub mass: Option<f64>,
+    /// Spring stiffness, N/m.
+    pub stiffness: Option<f64>,
+    /// Spring damping, N·s/m.
+    pub damping: Option<f64>,
+    /// Height of the unloaded surface, m.
+    pub height: Option<f64>,
+}
+
+impl TrampolineSpec {
+    /// The bed, checked: positive mass and stiffness, non-negative damping,
+    /// finite height.
+    fn bed(&self) -> Result<crate::contact::TrampolineBed, SpecError> {
+        let d = crate::contact::TrampolineBed::default();
+        let bed = crate::contact::TrampolineBed {
+            mass: self.mass.unwrap_or(d.mass),
+            stiffness: self.stiffness.unwrap_or(d.stiffness),
+            damping: self.damping.unwrap_or(d.damping),
+            height: self.height.unwrap_or(d.height),
+            ..d
+        };
+        for (key, x, ok) in [
+            ("environment.trampoline.mass", bed.mass, bed.mass > 0.0),
+            ("environment.trampoline.stiffness", bed.stiffness, bed.stiffness > 0.0),
+            ("environment.trampoline.damping", bed.damping, bed.damping >= 0.0),
+            ("environment.trampoline.height", bed.height, true),
+        ] {
+            if !(x.is_finite() && ok) {
+                return Err(bad(key, format!("{x}, expected a finite{} number", if ok { "" } else { " positive" })));
+            }
+        }
+        Ok(bed)
+    }
 }
 
 /// `[[environment.handhold]]`: a site of the model held where it is at the
@@ -349,6 +394,7 @@ impl Default for EnvironmentSpec {
             contact: None,
             rigid: None,
             handhold: vec![],
+            trampoline: None,
         }
     }
 }
@@ -381,8 +427,15 @@ fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contact
     }
     let mut env = Environment { penetration_bound: e.penetration_bound, ..Environment::default() };
     let ground = env.add_ground(e.ground_height, n);
+    // the feet land on the trampoline's bed when there is one
+    let feet_surface = match (&e.trampoline, model.body_index("bed")) {
+        (Some(_), Some(b)) => {
+            env.add_surface("bed", b, crate::spatial::Transform::identity(), crate::contact::SurfaceShape::Plane)
+        }
+        _ => ground,
+    };
     if e.feet {
-        env.add_human_feet(model, ground, law).map_err(|err| {
+        env.add_human_feet(model, feet_surface, law).map_err(|err| {
             bad("environment.feet", format!("{err}: the foot contacts are the human model's (set feet = false)"))
         })?;
     }
@@ -547,7 +600,14 @@ impl Scenario {
     /// Checks a spec and builds what it describes; relative paths are
     /// taken from `base`.
     pub fn from_spec(spec: &ScenarioSpec, base: &Path) -> Result<Scenario, ResolveError> {
-        let model = body(&spec.body, base)?;
+        let mut model = body(&spec.body, base)?;
+        if let Some(t) = spec.environment.as_ref().and_then(|e| e.trampoline.as_ref()) {
+            let mut m = model.spec().clone();
+            crate::contact::add_trampoline_bed(&mut m, "bed", &t.bed()?);
+            model = crate::model::ModelBuilder::from_spec(m)
+                .build()
+                .map_err(|e| bad("environment.trampoline", format!("the bed cannot join the model: {e}")))?;
+        }
         let (q0, v0) = initial(&model, &spec.initial)?;
         let settings = settings(&spec.simulation)?;
         let f = &spec.forces;
