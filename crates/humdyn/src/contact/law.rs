@@ -99,7 +99,7 @@ impl From<RigidLaw> for ContactLaw {
 /// `−μ λ_n u` along their sliding direction `u`). At touchdown the
 /// velocities jump by the impact map `H (v⁺ − v⁻) = Jᵀ Λ` with Newton's
 /// restitution `v_n⁺ ≥ −e v_n⁻` and the impulse in the friction cone (see
-/// [`crate::contact::impact`]); a contact that leaves slower than the
+/// `contact::impact`); a contact that leaves slower than the
 /// capture velocity stays closed (it ends the infinite sequence of ever
 /// smaller bounces of `0 < e < 1` after finitely many). Scenario files give
 /// it by these field names, each defaulting as here.

@@ -9,11 +9,11 @@
 //! - [`environment`]: surfaces, contacts, and the bodies an environment
 //!   adds to a model (a trampoline bed, a ball);
 //! - [`set`]: the contacts at run time — statuses, forces, events;
-//! - [`constraint`]: the rows of rigid contacts and handholds for the
+//! - `constraint`: the rows of rigid contacts and handholds for the
 //!   constrained dynamics;
-//! - [`lcp`]: the complementarity problem of rigid contacts (their
+//! - `lcp`: the complementarity problem of rigid contacts (their
 //!   forces, their impulses);
-//! - [`impact`]: the impact map when a rigid contact closes.
+//! - `impact`: the impact map when a rigid contact closes.
 
 pub(crate) mod constraint;
 pub mod environment;

@@ -3,7 +3,7 @@
 //! events, so that every chain's status is recorded over time), the
 //! compliant forces and their generalized forces
 //! `τ_c = Σ_i J_iᵀ φ_i` (paper 000 eq 12's external term), the rigid
-//! contacts' and handholds' constraint rows ([`super::constraint`]) and the
+//! contacts' and handholds' constraint rows (`contact::constraint`) and the
 //! reactions the constrained dynamics solves for them, the event functions
 //! that locate touchdown, lift-off, slip and stick, and what each contact
 //! and handhold transmits (for the outputs).
@@ -346,7 +346,7 @@ impl Contacts {
         }
     }
 
-    /// Number of event functions ([`EVENTS_PER_CONTACT`] per contact).
+    /// Number of event functions (`EVENTS_PER_CONTACT` per contact).
     pub fn event_count(&self) -> usize {
         EVENTS_PER_CONTACT * self.env.contacts.len()
     }
@@ -449,7 +449,7 @@ impl Contacts {
     }
 
     /// Sets every contact's status from the state `(q, v)` at the start of
-    /// a run: touching contacts are closed (see [`Self::closed_status`];
+    /// a run: touching contacts are closed (see `closed_status`;
     /// a rigid one when within [`DEPTH_MARGIN`] of its surface — the run
     /// then removes any approaching velocity, a plastic start).
     pub fn engage(&mut self, model: &Model, q: &[f64], v: &[f64]) {

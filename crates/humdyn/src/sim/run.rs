@@ -230,7 +230,7 @@ pub struct Impact {
     pub energy_lost: f64,
     /// Whether Newton's restitution would have created energy, and the
     /// impulse was blended towards the plastic one (see
-    /// [`crate::contact::impact`]).
+    /// `contact::impact`).
     pub blended: bool,
     /// The configuration at the impact (nq).
     pub q: Vec<f64>,
