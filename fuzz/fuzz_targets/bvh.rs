@@ -5,7 +5,7 @@
 
 use humdyn::human::{HumanOptions, Sex, human};
 use humdyn::io::bvh::{BvhUnits, parse_str, write_bvh};
-use humdyn::io::retarget::{RetargetOptions, retarget};
+use humdyn::motion::retarget::{RetargetOptions, retarget};
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 

@@ -1,4 +1,5 @@
-//! The `humdyn` command: inspect, export, evaluate, simulate and benchmark models.
+//! The `humdyn` command: inspect, export, evaluate, simulate and benchmark
+//! models; run scenarios; inverse dynamics of recorded trials; reports.
 
 mod commands;
 mod figures;

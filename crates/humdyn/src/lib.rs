@@ -3,8 +3,12 @@
 //! The engine: spatial algebra ([`spatial`]), the immutable multibody
 //! [`Model`] and its workspace [`Data`], the recursive algorithms
 //! ([`algorithms`]: kinematics, RNEA, CRBA, ABA, Jacobians, centroidal
-//! quantities, energies, the chain model of paper 000 eq 12), and model
-//! import and export ([`io`]).
+//! quantities, energies, the chain model of paper 000 eq 12), the human
+//! body ([`human`]), contacts ([`contact`]), integrators ([`integrate`]),
+//! simulation in reduced and body coordinates ([`sim`], [`maximal`]),
+//! prescribed and recorded motion ([`motion`]), inverse dynamics of trials
+//! ([`inverse`]), and files ([`io`]: URDF, OpenSim, BVH, TRC, the model and
+//! scenario files).
 //!
 //! ```
 //! use humdyn::{algorithms, io};

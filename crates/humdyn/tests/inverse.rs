@@ -250,7 +250,7 @@ fn human_configurations_survive_the_motion_table_and_the_joint_map() {
 #[test]
 fn a_bvh_walk_written_from_the_human_model_gives_back_its_motion_and_its_dynamics() {
     use humdyn::io::bvh::{BvhUnits, parse_str, write_bvh};
-    use humdyn::io::retarget::{RetargetOptions, retarget};
+    use humdyn::motion::retarget::{RetargetOptions, retarget};
     use humdyn::motion::{GaitParameters, GaitPattern};
     let mut o = humdyn::human::HumanOptions::new(1.75, 70.0, humdyn::human::Sex::Male);
     o.three_dof = humdyn::human::ThreeDof::Euler;

@@ -173,7 +173,7 @@ pub fn run(a: &Args) -> Result<()> {
             bail!("a BVH motion is retargeted onto the human body: give --height and --mass (or a human model file)")
         };
         let b = humdyn::io::bvh::read_file(&a.motion, humdyn::io::bvh::BvhUnits::Auto)?;
-        let r = humdyn::io::retarget::retarget(&b, model, &humdyn::io::retarget::RetargetOptions::default())
+        let r = humdyn::motion::retarget::retarget(&b, model, &humdyn::motion::retarget::RetargetOptions::default())
             .with_context(|| format!("retargeting {} onto the human body", a.motion.display()))?;
         notes.push(format!(
             "BVH retargeted ({} frames, positions scaled by {:.4}): {}",

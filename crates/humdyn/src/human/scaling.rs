@@ -760,6 +760,11 @@ impl Trial<'_> {
 /// Per-frame points (`None` where missing).
 type Track = Vec<Option<Vector3<f64>>>;
 
+/// A segment for a functional joint centre: its cluster's poses per frame
+/// (if it has a cluster and the trial moves), the cluster's markers, its
+/// name.
+type Segment<'a> = (&'a Option<Vec<Option<Pose>>>, &'a [usize], &'a str);
+
 /// The centre of the joint between two segments (their cluster poses per
 /// frame) on their functional axis, at the axis point nearest the
 /// `proximal` joint centre (as seen from the proximal segment), tracked
@@ -939,73 +944,72 @@ pub fn lengths_from_markers_with(
         let thigh_poses = if moving { cluster_poses(&trial, &thigh_cluster) } else { None };
         let shank_poses = if moving { cluster_poses(&trial, &shank_cluster) } else { None };
         let foot_poses = if moving { cluster_poses(&trial, &foot_cluster) } else { None };
-        let mut knee: Track = vec![None; trial.nframes()];
-        let mut knee_how = String::new();
-        if k_lat.is_some() && k_med.is_some() {
-            knee = midpoints(&track(k_lat), &track(k_med));
-            knee_how = format!("mid-point of {} and {}", name(k_lat), name(k_med));
-        } else if let (Some(tp), Some(sp)) = (&thigh_poses, &shank_poses) {
-            match functional_centre(tp, sp, &hip) {
-                Ok((track, axis)) => {
-                    knee = track;
-                    knee_how = format!(
-                        "functional axis of the thigh ({}) and shank ({}) clusters over {} frames (rotation spread {:.3}), at its point nearest the hip centre",
-                        cluster_list(&thigh_cluster),
-                        cluster_list(&shank_cluster),
-                        axis.frames,
-                        axis.spread,
-                    );
+        // a joint centre: the mid-point of its lateral and medial markers,
+        // else on the functional axis of the two segments' clusters (at its
+        // point nearest the proximal joint centre), else the lateral marker
+        // alone; with how it was found (None: not found) and whether from
+        // markers
+        let centre = |notes: &mut Vec<String>,
+                      joint: &str,
+                      (lat, med): (Option<usize>, Option<usize>),
+                      segments: [Segment; 2],
+                      proximal: (&Track, &str),
+                      lateral_alone: &str,
+                      missing: &str|
+         -> (Track, bool) {
+            let [(pp, pc, pn), (dp, dc, dn)] = segments;
+            let mut how = None;
+            let mut out: Track = vec![None; trial.nframes()];
+            let mut from_markers = false;
+            if lat.is_some() && med.is_some() {
+                out = midpoints(&track(lat), &track(med));
+                how = Some(format!("mid-point of {} and {}", name(lat), name(med)));
+                from_markers = true;
+            } else if let (Some(p), Some(d)) = (pp, dp) {
+                match functional_centre(p, d, proximal.0) {
+                    Ok((t, axis)) => {
+                        out = t;
+                        how = Some(format!(
+                            "functional axis of the {pn} ({}) and {dn} ({}) clusters over {} frames (rotation spread {:.3}), at its point nearest the {} centre",
+                            cluster_list(pc),
+                            cluster_list(dc),
+                            axis.frames,
+                            axis.spread,
+                            proximal.1,
+                        ));
+                    }
+                    Err(e) => notes.push(format!("{joint}_{s}: no functional axis: {e}")),
                 }
-                Err(e) => notes.push(format!("knee_{s}: no functional axis: {e}")),
             }
-        }
-        if knee_how.is_empty() && k_lat.is_some() {
-            knee = track(k_lat);
-            knee_how =
-                format!("{} alone (the lateral marker: the thigh and shank come out a few mm long)", name(k_lat));
-        }
-        if knee_how.is_empty() {
-            notes.push(format!(
-                "knee_{s}: not found (no lateral and medial knee markers, and no thigh and shank clusters of three markers in a movement trial)"
-            ));
-        } else {
-            notes.push(format!("knee_{s}: {knee_how}"));
-        }
-        // ankle
-        let mut ankle: Track = vec![None; trial.nframes()];
-        let mut ankle_how = String::new();
-        let mut ankle_from_markers = false;
-        if a_lat.is_some() && a_med.is_some() {
-            ankle = midpoints(&track(a_lat), &track(a_med));
-            ankle_how = format!("mid-point of {} and {}", name(a_lat), name(a_med));
-            ankle_from_markers = true;
-        } else if let (Some(sp), Some(fp)) = (&shank_poses, &foot_poses) {
-            match functional_centre(sp, fp, &knee) {
-                Ok((track, axis)) => {
-                    ankle = track;
-                    ankle_how = format!(
-                        "functional axis of the shank ({}) and foot ({}) clusters over {} frames (rotation spread {:.3}), at its point nearest the knee centre",
-                        cluster_list(&shank_cluster),
-                        cluster_list(&foot_cluster),
-                        axis.frames,
-                        axis.spread,
-                    );
-                }
-                Err(e) => notes.push(format!("ankle_{s}: no functional axis: {e}")),
+            if how.is_none() && lat.is_some() {
+                out = track(lat);
+                how = Some(format!("{} alone ({lateral_alone})", name(lat)));
+                from_markers = true;
             }
-        }
-        if ankle_how.is_empty() && a_lat.is_some() {
-            ankle = track(a_lat);
-            ankle_how = format!("{} alone (the lateral malleolus)", name(a_lat));
-            ankle_from_markers = true;
-        }
-        if ankle_how.is_empty() {
-            notes.push(format!(
-                "ankle_{s}: not found (no malleolus markers, and no shank and foot clusters of three markers in a movement trial)"
-            ));
-        } else {
-            notes.push(format!("ankle_{s}: {ankle_how}"));
-        }
+            match how {
+                Some(h) => notes.push(format!("{joint}_{s}: {h}")),
+                None => notes.push(format!("{joint}_{s}: not found ({missing})")),
+            }
+            (out, from_markers)
+        };
+        let (knee, _) = centre(
+            &mut notes,
+            "knee",
+            (k_lat, k_med),
+            [(&thigh_poses, &thigh_cluster, "thigh"), (&shank_poses, &shank_cluster, "shank")],
+            (&hip, "hip"),
+            "the lateral marker: the thigh and shank come out a few mm long",
+            "no lateral and medial knee markers, and no thigh and shank clusters of three markers in a movement trial",
+        );
+        let (ankle, ankle_from_markers) = centre(
+            &mut notes,
+            "ankle",
+            (a_lat, a_med),
+            [(&shank_poses, &shank_cluster, "shank"), (&foot_poses, &foot_cluster, "foot")],
+            (&knee, "knee"),
+            "the lateral malleolus",
+            "no malleolus markers, and no shank and foot clusters of three markers in a movement trial",
+        );
         let thigh = distances(&hip, &knee);
         let shank = distances(&knee, &ankle);
         // foot

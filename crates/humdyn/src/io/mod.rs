@@ -1,4 +1,5 @@
-//! Reading and writing files: models, joint-force tables and scenarios.
+//! Reading and writing files: models, motions, loads, joint-force tables
+//! and scenarios.
 //! Parsers take text and return typed errors that carry the file, line and
 //! column; they never panic on bad input.
 //!
@@ -10,6 +11,14 @@
 //! - [`load`]: any model file by its extension.
 //! - [`scenario`]: scenario files for `humdyn run`, read and resolved into
 //!   a model, an initial state, forces and settings.
+//! - [`osim`]: OpenSim model import (the 4.x layout) with its coordinates,
+//!   markers, couplers and a report of what was ignored.
+//! - [`sto`]: OpenSim storage files (`.mot`, `.sto`), read and written.
+//! - [`loads`]: OpenSim external-loads files (which plate columns act on
+//!   which body).
+//! - [`bvh`]: BVH motion capture, read and written.
+//! - [`trc`]: TRC marker files.
+//! - [`stl`]: STL meshes.
 
 pub mod bvh;
 mod error;
@@ -17,7 +26,6 @@ pub mod load;
 pub mod loads;
 pub mod model_file;
 pub mod osim;
-pub mod retarget;
 pub mod scenario;
 pub mod stl;
 pub mod sto;

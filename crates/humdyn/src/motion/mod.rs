@@ -1,5 +1,6 @@
-//! Prescribed motion: interpolating splines, low-pass filters, joint-space
-//! key frames and a parametric gait pattern.
+//! Prescribed and recorded motion: interpolating splines, low-pass
+//! filters, joint-space key frames, a parametric gait pattern, motions
+//! placed on the ground, and retargeting of motion capture.
 //!
 //! - [`spline`]: the interpolating cubic spline (natural or periodic) and the
 //!   natural quintic spline (Woltring's GCVSPL of degree 5 without
@@ -15,7 +16,9 @@
 //! - [`planted`]: a joint-space motion of the human body placed on the
 //!   ground with its supporting foot planted;
 //! - [`prescribed`]: a scenario's prescribed motion (gait pattern or key
-//!   frames, pelvis tilt, support phases, cycles).
+//!   frames, pelvis tilt, support phases, cycles);
+//! - [`retarget`]: a BVH motion retargeted onto the human model's
+//!   coordinates.
 //!
 //! ```
 //! use humdyn::motion::{KeyFrames, KeyFrameMotion};
@@ -40,6 +43,7 @@ pub mod gait;
 pub mod keyframes;
 pub mod planted;
 pub mod prescribed;
+pub mod retarget;
 pub mod spline;
 
 pub use filter::{

@@ -34,7 +34,7 @@
 //! joint's world rotation includes every BVH ancestor's (a `LeftShoulder`
 //! clavicle's rotation ends up in the model's shoulder).
 
-use super::bvh::Bvh;
+use crate::io::bvh::Bvh;
 use crate::model::{JointType, Model};
 use crate::spatial::Transform;
 use crate::spatial::rotation::rot_unit_axis;
