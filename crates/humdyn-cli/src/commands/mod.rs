@@ -7,6 +7,7 @@ pub mod export;
 pub mod human;
 pub mod info;
 pub mod inverse;
+pub mod key_figures;
 pub mod outcome;
 pub mod picture;
 pub mod prescribed;

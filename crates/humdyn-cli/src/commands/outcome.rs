@@ -1,10 +1,11 @@
 //! A scenario's stated outcome, checked: each `[[check]]` is a statistic of
-//! a results column within bounds; the results are a table of named
-//! columns (the time series a run writes).
+//! a results column (over every sample, or those in flight or in contact)
+//! or a key figure of the run, within bounds; the results are a table of
+//! named columns (the time series a run writes) and the key figures.
 
 use humdyn::io::scenario::CheckSpec;
 use humdyn::io::sto::Table;
-use serde_json::{Value, json};
+use serde_json::{Map, Value, json};
 
 /// One check's result.
 pub struct Checked {
@@ -82,14 +83,35 @@ fn statistic(name: &str, x: &[f64], cycles: Option<f64>) -> f64 {
     }
 }
 
-/// Evaluates every check on `table` (`cycles`: a cyclic motion's number of
-/// cycles, for the per-cycle statistics; `None` for a run that is not
-/// cyclic, whose `minima_per_cycle` counts the lows of the whole run).
-pub fn check(table: &Table, checks: &[CheckSpec], cycles: Option<f64>) -> Vec<Checked> {
+/// Whether each sample is in flight: every foot contact (`contact_heel_r`
+/// ..., the `_r`/`_l` contacts of the feet) open.
+fn in_flight(table: &Table) -> Vec<bool> {
+    let feet: Vec<Vec<f64>> = ["heel", "met1", "met5", "toe"]
+        .iter()
+        .flat_map(|p| ["r", "l"].map(|s| format!("contact_{p}_{s}")))
+        .filter_map(|c| table.column(&c))
+        .collect();
+    (0..table.rows.len()).map(|r| !feet.is_empty() && feet.iter().all(|c| c[r] == 0.0)).collect()
+}
+
+/// Evaluates every check on `table` and the key figures `figures`
+/// (`cycles`: a cyclic motion's number of cycles, for the per-cycle
+/// statistics; `None` for a run that is not cyclic, whose
+/// `minima_per_cycle` counts the lows of the whole run).
+pub fn check(table: &Table, figures: &Map<String, Value>, checks: &[CheckSpec], cycles: Option<f64>) -> Vec<Checked> {
+    let flight = in_flight(table);
     checks
         .iter()
         .map(|c| {
-            let value = table.column(&c.column).map_or(f64::NAN, |x| statistic(&c.statistic, &x, cycles));
+            let column = table.column(&c.column).map(|x| match c.during.as_deref() {
+                Some(d) => x.iter().zip(&flight).filter(|(_, f)| **f == (d == "flight")).map(|(v, _)| *v).collect(),
+                None => x,
+            });
+            let value = match (column, figures.get(&c.column).and_then(Value::as_f64)) {
+                (Some(x), _) if c.statistic != "value" => statistic(&c.statistic, &x, cycles),
+                (_, Some(v)) if c.statistic == "value" => v,
+                _ => f64::NAN,
+            };
             let passed = value.is_finite() && c.min.is_none_or(|m| value >= m) && c.max.is_none_or(|m| value <= m);
             Checked { spec: c.clone(), value, passed }
         })
@@ -104,6 +126,7 @@ pub fn to_json(checked: &[Checked]) -> Value {
             "name": c.spec.name,
             "column": c.spec.column,
             "statistic": c.spec.statistic,
+            "during": c.spec.during,
             "min": c.spec.min,
             "max": c.spec.max,
             "value": if c.value.is_finite() { json!(c.value) } else { json!(null) },
@@ -116,16 +139,18 @@ pub fn to_json(checked: &[Checked]) -> Value {
 pub fn lines(checked: &[Checked]) -> String {
     let mut s = String::new();
     for c in checked {
+        let number = |x: f64| if x != 0.0 && x.abs() < 1e-3 { format!("{x:.3e}") } else { format!("{x:.4}") };
+        let bound = |x: f64| if x != 0.0 && x.abs() < 1e-3 { format!("{x:e}") } else { format!("{x}") };
         let bounds = match (c.spec.min, c.spec.max) {
-            (Some(a), Some(b)) => format!("in [{a}, {b}]"),
-            (Some(a), None) => format!("≥ {a}"),
-            (None, Some(b)) => format!("≤ {b}"),
+            (Some(a), Some(b)) => format!("in [{}, {}]", bound(a), bound(b)),
+            (Some(a), None) => format!("≥ {}", bound(a)),
+            (None, Some(b)) => format!("≤ {}", bound(b)),
             (None, None) => String::new(),
         };
-        let value =
-            if c.value != 0.0 && c.value.abs() < 1e-3 { format!("{:.3e}", c.value) } else { format!("{:.4}", c.value) };
+        let value = number(c.value);
+        let during = c.spec.during.as_deref().map_or(String::new(), |d| format!(" in {d}"));
         s.push_str(&format!(
-            "  [{}] {}: {} of {} = {value} ({bounds})\n",
+            "  [{}] {}: {} of {}{during} = {value} ({bounds})\n",
             if c.passed { "met" } else { "NOT MET" },
             c.spec.name,
             c.spec.statistic,

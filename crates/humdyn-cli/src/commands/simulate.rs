@@ -142,7 +142,12 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     let expected = scenario.expected.clone();
     let checks = scenario.checks.clone();
     let description = scenario.description.clone();
+    let env = scenario.forces.contacts.as_ref().map(|c| c.environment().clone());
     let (model, outcome) = execute(scenario, &args.scenario.display().to_string(), &csv, &stats)?;
+    // the body's weight: every body but those carrying surfaces (a ball, a bed)
+    let carried = |b: usize| env.as_ref().is_some_and(|e| e.surfaces.iter().any(|s| s.body == b && b != 0));
+    let mass: f64 = (1..model.nbodies()).filter(|&b| !carried(b)).map(|b| model.inertias()[b].mass()).sum();
+    let weight = mass * model.gravity().norm();
     // the samples as an OpenSim storage file too, and the stated outcome
     let rows: Vec<Vec<f64>> = outcome.recording.rows().map(<[f64]>::to_vec).collect();
     let mut table =
@@ -155,11 +160,9 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
             }
         }
     }
-    let checked = super::outcome::check(
-        &humdyn::io::sto::Table::new("", outcome.recording.columns().to_vec(), rows.clone()),
-        &checks,
-        None,
-    );
+    let samples = humdyn::io::sto::Table::new("", outcome.recording.columns().to_vec(), rows.clone());
+    let figures = super::key_figures::key_figures(&samples, &outcome.contact_events, env.as_ref(), weight);
+    let checked = super::outcome::check(&samples, &figures, &checks, None);
     let stats_value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats)?)?;
     let summary = serde_json::json!({
         "scenario": args.scenario.display().to_string(),
@@ -168,8 +171,15 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
         "kind": "forward simulation",
         "partial": stats_value["partial"],
         "statistics": stats_value,
+        "figures": figures,
         "outcome": super::outcome::to_json(&checked),
     });
+    // the plots, as SVG and PNG
+    let options = crate::figures::Options::standard(samples.labels.as_slice(), Some(weight));
+    for f in crate::figures::table_figures(&samples, &options)? {
+        write_atomic(&args.output.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
+        write_atomic(&args.output.join(format!("{}.png", f.name)), &f.png(1600)?)?;
+    }
     write_atomic(&args.output.join("timeseries.sto"), table.to_sto().as_bytes())?;
     write_atomic(&args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
     if !checked.is_empty() {

@@ -208,6 +208,29 @@ impl CompliantLaw {
         0.5 * (lo + hi)
     }
 
+    /// The law with its dissipation set so that a collision entering at
+    /// `speed` (m/s) leaves at `restitution × speed` ([`Self::rebound_speed`]
+    /// depends on `c v` alone: bisection on `c` to round-off); `None` unless
+    /// `0 < restitution ≤ 1` and the speed is positive.
+    pub fn with_restitution(self, restitution: f64, speed: f64) -> Option<Self> {
+        if !(restitution > 0.0 && restitution <= 1.0 && speed.is_finite() && speed > 0.0) {
+            return None;
+        }
+        let e = |c: f64| CompliantLaw { dissipation: c, ..self }.rebound_speed(speed) / speed;
+        let (mut lo, mut hi) = (0.0, 1.0 / speed);
+        while e(hi) > restitution {
+            hi *= 2.0;
+            if hi > 1e12 / speed {
+                return None;
+            }
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if e(mid) > restitution { lo = mid } else { hi = mid }
+        }
+        Some(CompliantLaw { dissipation: 0.5 * (lo + hi), ..self })
+    }
+
     /// Checks every parameter; the error names it.
     pub fn check(&self) -> Result<(), (&'static str, f64)> {
         let fields = [
@@ -245,6 +268,12 @@ mod tests {
             assert!(out < v && out < 1.0 / c);
             assert!((f(-out) - f(v)).abs() < 1e-12 * f(v).abs().max(1.0), "{v}");
         }
+        // a law made for a restitution gives it at its speed
+        for (e, v) in [(0.6, 20.0), (0.9, 1.0), (0.2, 3.0)] {
+            let l = law.with_restitution(e, v).unwrap();
+            assert!((l.rebound_speed(v) / v - e).abs() < 1e-9, "{e} at {v}: {l:?}");
+        }
+        assert!(law.with_restitution(1.2, 1.0).is_none() && law.with_restitution(0.5, -1.0).is_none());
         // small c v: e ≈ 1 − (2/3) c v (Marhefka & Orin 1999)
         let v = 1e-3;
         let e = law.rebound_speed(v) / v;

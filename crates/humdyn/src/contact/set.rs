@@ -268,6 +268,13 @@ impl Contacts {
     }
 
     /// Geometry and relative velocity of contact `k` (after kinematics).
+    /// Where contact `k` touches at `(q, v)` and the velocity of its point
+    /// relative to its surface (world, m/s).
+    pub fn touch_at(&mut self, model: &Model, k: usize, q: &[f64], v: &[f64]) -> (Touch, Vector3<f64>) {
+        self.kinematics(model, q, v);
+        self.touch(k)
+    }
+
     pub(crate) fn touch(&self, k: usize) -> (Touch, Vector3<f64>) {
         let c = &self.env.contacts[k];
         let s = &self.env.surfaces[c.surface];

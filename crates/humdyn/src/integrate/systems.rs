@@ -62,6 +62,9 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// `dy = f(t, y)`.
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SystemError>;
+    /// Typical magnitudes of the components (0 where unknown), as
+    /// [`DaeSystem::typical`]. Default: all 0.
+    fn typical(&self, _out: &mut [f64]) {}
     /// The Jacobian `∂f/∂y` (dim × dim) if the system has it in closed
     /// form; `None` lets the integrator take finite differences.
     fn jacobian(&mut self, _t: f64, _y: &[f64], _jac: &mut DMatrix<f64>) -> Option<Result<(), SystemError>> {
@@ -178,6 +181,13 @@ impl<M: MechanicalSystem> OdeSystem for Mechanical<M> {
         self.0.project(t, q, v)
     }
 
+    /// Coordinates and rates of order 1 (m, rad, m/s, rad/s): a coordinate
+    /// at zero under a tight absolute tolerance is not perturbed below the
+    /// round-off of the accelerations.
+    fn typical(&self, out: &mut [f64]) {
+        out.iter_mut().for_each(|x| *x = 1.0);
+    }
+
     fn event_count(&self) -> usize {
         self.0.event_count()
     }
@@ -219,6 +229,10 @@ impl<O: OdeSystem> DaeSystem for Explicit<O> {
 
     fn consistent_initial(&mut self, t: f64, y: &mut [f64], yp: &mut [f64]) -> Result<(), SystemError> {
         self.ode.rhs(t, y, yp)
+    }
+
+    fn typical(&self, out: &mut [f64]) {
+        self.ode.typical(out)
     }
 
     fn iteration_matrix(

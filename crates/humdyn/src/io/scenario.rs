@@ -65,10 +65,35 @@
 //! right_support = [0.0, 0.5]   # the part of each cycle the right leg supports
 //! double_support = 0.15     # both feet down after each change of support, fraction of the cycle
 //!
+//! [actuation]               # joint torques from a tracking controller (sim::Tracking)
+//! law = "computed-torque"   # or "pd" (with stiffness, N·m/rad, and damping, N·m·s/rad)
+//! frequency = 6.0           # Hz: the error dynamics ë + 2ζω ė + ω² e = 0
+//! damping_ratio = 1.0
+//! max_torque = 400.0        # N·m, every actuated coordinate (default: no limit)
+//! joint_max_torque = { ankle_r = 200.0 }   # N·m, per joint
+//! residuals = { stiffness = [2e4, 2e3], damping = [2e3, 2e2] }   # root residual actuators (off unless given)
+//!
+//! [actuation.reference]     # key frames followed, on top of the initial pose (leave out: hold it)
+//! times = [0.0, 0.5, 1.0]
+//! period = 1.5              # periodic; without it the first and last frames hold
+//! degrees = true            # rotations in degrees (translations stay in m)
+//! coordinates = { knee_r = [0.0, 60.0, 0.0] }
+//! advance = { root_x = 3.5 }   # rates on top of the frames (m/s, rad/s)
+//!
+//! [[environment.ball]]      # a free solid ball the feet kick (it rests on or flies over the ground)
+//! mass = 0.43               # kg
+//! radius = 0.11             # m
+//! position = [0.3, 0.1, 0.11]   # its centre at the start, m
+//! velocity = [0.0, 0.0, 0.0]    # m/s
+//! restitution = 0.6         # of its collisions at impact_speed (sets the contact law's dissipation)
+//! impact_speed = 15.0       # m/s
+//! contact = { stiffness = 2e5 }   # its compliant law with the feet and the ground
+//!
 //! [[check]]                 # the stated outcome: a statistic of a results column within bounds
 //! name = "supporting hip rise and fall (m)"
-//! column = "support_hip_height"
-//! statistic = "range"       # min, max, mean, range, final, minima_per_cycle
+//! column = "support_hip_height"   # or a key figure of summary.json (statistic = "value")
+//! statistic = "range"       # min, max, mean, range, final, minima_per_cycle, value
+//! during = "flight"         # only the samples in flight (or "contact"); default all
 //! min = 0.02
 //! max = 0.06
 //! ```
@@ -120,6 +145,8 @@ pub struct ScenarioSpec {
     pub output: OutputSpec,
     /// A prescribed motion (the run is then its inverse dynamics).
     pub motion: Option<MotionSpec>,
+    /// Joint torques from a tracking controller.
+    pub actuation: Option<ActuationSpec>,
     /// The stated outcome, as checks on the results' columns.
     #[serde(default)]
     pub check: Vec<CheckSpec>,
@@ -167,6 +194,88 @@ fn default_support() -> [f64; 2] {
     [0.0, 0.5]
 }
 
+/// `[actuation]`: joint torques from a tracking controller
+/// ([`crate::sim::Tracking`]) following `reference`, with torque limits
+/// and, if asked for, root residual actuators.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ActuationSpec {
+    /// `pd` or `computed-torque`.
+    pub law: String,
+    /// PD stiffness, N·m/rad.
+    pub stiffness: Option<f64>,
+    /// PD damping, N·m·s/rad.
+    pub damping: Option<f64>,
+    /// Computed torque: natural frequency of the error dynamics, Hz.
+    pub frequency: Option<f64>,
+    /// Computed torque: damping ratio of the error dynamics (default 1).
+    pub damping_ratio: Option<f64>,
+    /// Torque limit of every actuated coordinate, N·m (default: none).
+    pub max_torque: Option<f64>,
+    /// Torque limits per joint, N·m.
+    #[serde(default)]
+    pub joint_max_torque: BTreeMap<String, f64>,
+    /// Root residual actuators (off unless given).
+    pub residuals: Option<ResidualsSpec>,
+    /// The key frames followed (leave out to hold the initial pose).
+    pub reference: Option<ReferenceSpec>,
+}
+
+/// `[actuation] residuals = { stiffness = [N/m, N·m/rad], damping = [N·s/m, N·m·s/rad] }`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ResidualsSpec {
+    /// Translational and rotational stiffness.
+    pub stiffness: [f64; 2],
+    /// Translational and rotational damping.
+    pub damping: [f64; 2],
+}
+
+/// `[actuation.reference]`: key frames of the model's coordinates on top
+/// of the initial pose.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// Frame times, s.
+    pub times: Vec<f64>,
+    /// A periodic reference's period, s (the first frame repeats then);
+    /// without it the first and last frames hold beyond the ends.
+    pub period: Option<f64>,
+    /// Rotations in degrees rather than radians.
+    #[serde(default)]
+    pub degrees: bool,
+    /// Per model coordinate (`Model::q_names`), one value per frame.
+    pub coordinates: BTreeMap<String, Vec<f64>>,
+    /// Rates added on top of the frames, per coordinate (m/s, rad/s).
+    #[serde(default)]
+    pub advance: BTreeMap<String, f64>,
+}
+
+/// `[[environment.ball]]`: a free solid ball touching the ground and the
+/// feet.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BallSpec {
+    /// Its name (default `ball`, then `ball_2` ...).
+    pub name: Option<String>,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Radius, m.
+    pub radius: f64,
+    /// Its centre at the start, world, m.
+    pub position: [f64; 3],
+    /// Its velocity at the start, world, m/s.
+    pub velocity: Option<[f64; 3]>,
+    /// The compliant law of its contacts with the feet and the ground
+    /// (default: the environment's law's defaults with 2e5 N/m^1.5).
+    pub contact: Option<CompliantLaw>,
+    /// The coefficient of restitution of its collisions at `impact_speed`:
+    /// sets the law's Hunt–Crossley dissipation.
+    pub restitution: Option<f64>,
+    /// The approach speed `restitution` holds at, m/s (default 10).
+    pub impact_speed: Option<f64>,
+}
+
 /// `[motion] gait = { ... }`.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -201,13 +310,17 @@ pub struct KeyFramesSpec {
 pub struct CheckSpec {
     /// What is checked, in words.
     pub name: String,
-    /// The results column.
+    /// The results column, or a key figure of the run's summary
+    /// (`summary.json`'s `figures`: `flight_time_max_s`, `ball_restitution` ...).
     pub column: String,
     /// `min`, `max`, `mean`, `range` (max − min), `final`, or
     /// `minima_per_cycle` (the major lows: local minima deeper than half
     /// the column's range on both sides, per cycle of the motion; a whole
-    /// number of cycles wraps around).
+    /// number of cycles wraps around); `value` for a key figure.
     pub statistic: String,
+    /// Only the samples `in flight` (every foot contact open) or `in
+    /// contact` (some foot contact closed).
+    pub during: Option<String>,
     /// Lower bound, if any.
     pub min: Option<f64>,
     /// Upper bound, if any.
@@ -322,6 +435,9 @@ pub struct EnvironmentSpec {
     pub handhold: Vec<HandholdSpec>,
     /// A trampoline bed the feet land on (instead of the ground).
     pub trampoline: Option<TrampolineSpec>,
+    /// Balls: free bodies the feet can kick, resting on or flying over the
+    /// ground.
+    pub ball: Vec<BallSpec>,
 }
 
 /// `[environment] trampoline = { ... }`: a bed of moving mass on springs
@@ -366,6 +482,55 @@ impl TrampolineSpec {
     }
 }
 
+/// A ball's name: its own, else `ball`, `ball_2` ...
+fn ball_name(b: &BallSpec, k: usize) -> String {
+    b.name.clone().unwrap_or_else(|| if k == 0 { "ball".into() } else { format!("ball_{}", k + 1) })
+}
+
+impl BallSpec {
+    /// The ball's contact law, checked: its own or the default ball law
+    /// (2e5 N/m^1.5), its dissipation set by `restitution` when given.
+    fn law(&self, k: usize) -> Result<CompliantLaw, SpecError> {
+        let key = |f: &str| format!("environment.ball[{k}].{f}");
+        let law = self.contact.unwrap_or(CompliantLaw { stiffness: 2e5, ..CompliantLaw::default() });
+        if let Err((field, value)) = law.check() {
+            return Err(bad(&key(&format!("contact.{field}")), format!("{value} is out of range")));
+        }
+        let Some(e) = self.restitution else {
+            if self.impact_speed.is_some() {
+                return Err(bad(&key("impact_speed"), "is the speed `restitution` holds at: give restitution too"));
+            }
+            return Ok(law);
+        };
+        if self.contact.is_some_and(|c| c.dissipation != CompliantLaw::default().dissipation) {
+            return Err(bad(&key("restitution"), "sets the contact's dissipation: leave contact.dissipation out"));
+        }
+        let speed = self.impact_speed.unwrap_or(10.0);
+        law.with_restitution(e, speed).ok_or_else(|| {
+            bad(
+                &key("restitution"),
+                format!("{e} at {speed} m/s, expected a coefficient in (0, 1] at a positive speed"),
+            )
+        })
+    }
+
+    /// Checks the mass, radius, position and velocity.
+    fn check(&self, k: usize) -> Result<(), SpecError> {
+        let key = |f: &str| format!("environment.ball[{k}].{f}");
+        for (f, x) in [("mass", self.mass), ("radius", self.radius)] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(bad(&key(f), format!("{x}, expected a positive number")));
+            }
+        }
+        for (f, x) in [("position", Some(self.position)), ("velocity", self.velocity)] {
+            if let Some(x) = x.filter(|x| !x.iter().all(|c| c.is_finite())) {
+                return Err(bad(&key(f), format!("{x:?}, expected finite coordinates")));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// `[[environment.handhold]]`: a site of the model held where it is at the
 /// start.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -395,6 +560,7 @@ impl Default for EnvironmentSpec {
             rigid: None,
             handhold: vec![],
             trampoline: None,
+            ball: vec![],
         }
     }
 }
@@ -443,6 +609,48 @@ fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contact
     env.add_site_contacts(model, &sites, ground, law, None).map_err(|err| bad("environment.sites", err.to_string()))?;
     if e.segments {
         env.add_shape_contacts(model, ground, law, &[]);
+    }
+    for (k, b) in e.ball.iter().enumerate() {
+        let name = ball_name(b, k);
+        let law = b.law(k)?;
+        let body = model.body_index(&name).ok_or_else(|| bad(&format!("environment.ball[{k}]"), "not in the model"))?;
+        let surface = env.add_surface(
+            name.clone(),
+            body,
+            crate::spatial::Transform::identity(),
+            crate::contact::SurfaceShape::Sphere { radius: b.radius },
+        );
+        // the ball on the ground, and the feet's shapes on the ball
+        env.add_contact(crate::contact::Contact {
+            name: name.clone(),
+            body,
+            placement: crate::spatial::Transform::identity(),
+            shape: crate::contact::ContactShape::Sphere { radius: b.radius },
+            surface: ground,
+            law: law.into(),
+            group: Some(name.clone()),
+        });
+        for foot in ["foot_r", "foot_l"] {
+            let Some(fb) = model.body_index(foot) else { continue };
+            for s in model.shapes().iter().filter(|s| s.body == fb) {
+                let shape = match s.geometry {
+                    crate::model::Geometry::Ellipsoid { semi_axes } => {
+                        crate::contact::ContactShape::Ellipsoid { semi_axes }
+                    }
+                    crate::model::Geometry::Sphere { radius } => crate::contact::ContactShape::Sphere { radius },
+                    crate::model::Geometry::Box { .. } => continue,
+                };
+                env.add_contact(crate::contact::Contact {
+                    name: format!("{name}_{foot}"),
+                    body: fb,
+                    placement: s.placement,
+                    shape,
+                    surface,
+                    law: law.into(),
+                    group: Some(format!("{name}_{foot}")),
+                });
+            }
+        }
     }
     for (k, h) in e.handhold.iter().enumerate() {
         let key = |f: &str| format!("environment.handhold[{k}].{f}");
@@ -608,7 +816,27 @@ impl Scenario {
                 .build()
                 .map_err(|e| bad("environment.trampoline", format!("the bed cannot join the model: {e}")))?;
         }
-        let (q0, v0) = initial(&model, &spec.initial)?;
+        let balls = spec.environment.as_ref().map_or(&[][..], |e| &e.ball[..]);
+        if !balls.is_empty() {
+            let mut m = model.spec().clone();
+            for (k, b) in balls.iter().enumerate() {
+                b.check(k)?;
+                let name = ball_name(b, k);
+                if m.bodies.iter().any(|x| x.name == name) {
+                    return Err(bad(&format!("environment.ball[{k}].name"), format!("the model has a body `{name}`")).into());
+                }
+                crate::contact::add_ball(&mut m, &name, b.mass, b.radius, Vector3::from(b.position));
+            }
+            model = crate::model::ModelBuilder::from_spec(m)
+                .build()
+                .map_err(|e| bad("environment.ball", format!("the ball cannot join the model: {e}")))?;
+        }
+        let (q0, mut v0) = initial(&model, &spec.initial)?;
+        for (k, b) in balls.iter().enumerate() {
+            // the ball starts unturned: its body axes are the world's
+            let iv = model.body_index(&ball_name(b, k)).map_or(0, |i| model.idx_v(i));
+            v0[iv + 3..iv + 6].copy_from_slice(&b.velocity.unwrap_or([0.0; 3]));
+        }
         let settings = settings(&spec.simulation)?;
         let f = &spec.forces;
         let mut forces = JointForces::new(&model);
@@ -643,6 +871,16 @@ impl Scenario {
             }
             forces.actuation = Actuation::hold_pose(&model, q0.clone(), h.stiffness, h.damping);
         }
+        if let Some(a) = &spec.actuation {
+            if f.torques.is_some() || f.hold_pose.is_some() || spec.motion.is_some() {
+                return Err(bad(
+                    "actuation",
+                    "the joint torques come from one source: leave out forces.torques, forces.hold_pose and [motion]",
+                )
+                .into());
+            }
+            forces.actuation = tracking(&model, a, &q0)?.into();
+        }
         if let Some(e) = &spec.environment {
             let contacts = environment(&model, e, &q0)?;
             if contacts.has_constraints() && settings.formulation == Formulation::Body {
@@ -665,7 +903,10 @@ impl Scenario {
         }
         let motion = spec.motion.as_ref().map(|m| prescribed(&model, m)).transpose()?;
         for (k, c) in spec.check.iter().enumerate() {
-            const STATS: [&str; 6] = ["min", "max", "mean", "range", "final", "minima_per_cycle"];
+            const STATS: [&str; 7] = ["min", "max", "mean", "range", "final", "minima_per_cycle", "value"];
+            if let Some(d) = c.during.as_deref().filter(|d| !["flight", "contact"].contains(d)) {
+                return Err(bad(&format!("check[{k}].during"), format!("\"{d}\", expected \"flight\" or \"contact\"")).into());
+            }
             if !STATS.contains(&c.statistic.as_str()) {
                 return Err(bad(
                     &format!("check[{k}].statistic"),
@@ -724,19 +965,33 @@ fn position(text: &str, offset: usize) -> (u32, u32) {
 
 /// The line where `section.key` (or `section.table.key`) is set, 0 when it
 /// is not written out: the first line in the section's table that assigns
-/// the key, inline tables included.
+/// the key, inline tables included; the table's header when the key is a
+/// table (`actuation.reference`).
 fn line_of(text: &str, dotted: &str) -> u32 {
-    // `section.key`, `section.table.key` for a key of an inline table, or
-    // `section.array[k].key` for a key of the k-th `[[section.array]]`
-    let (section, occurrence, key) = match dotted.split_once('[') {
+    // `section.key`, `section.table.key` for a key of a table or of an
+    // inline table, or `section.array[k].key` for a key of the k-th
+    // `[[section.array]]`
+    match dotted.split_once('[') {
         Some((head, rest)) => {
             let (k, field) = rest.split_once("].").unwrap_or((rest, ""));
-            (head, k.parse::<usize>().ok(), field.rsplit('.').next().unwrap_or(field))
+            line_in(text, head, k.parse::<usize>().ok(), field.rsplit('.').next().unwrap_or(field))
         }
         None => {
-            (dotted.split_once('.').map(|(s, _)| s).unwrap_or(""), None, dotted.rsplit('.').next().unwrap_or(dotted))
+            let key = dotted.rsplit('.').next().unwrap_or(dotted);
+            let header = text.lines().position(|l| {
+                let l = l.split('#').next().unwrap_or("").trim();
+                l.starts_with('[') && l.trim_matches(|c| c == '[' || c == ']').trim() == dotted
+            });
+            let table = dotted.rsplit_once('.').map_or("", |(s, _)| s);
+            let first = dotted.split_once('.').map_or("", |(s, _)| s);
+            header.map(|k| k as u32 + 1).into_iter().chain([table, first].map(|s| line_in(text, s, None, key))).find(|&l| l > 0).unwrap_or(0)
         }
-    };
+    }
+}
+
+/// The first line in table `section` (its `occurrence`-th, for arrays of
+/// tables) that assigns `key`, 0 when none does.
+fn line_in(text: &str, section: &str, occurrence: Option<usize>, key: &str) -> u32 {
     let mut current = "";
     let mut seen = 0usize;
     for (k, raw) in text.lines().enumerate() {
@@ -841,10 +1096,130 @@ fn set_named(x: &mut [f64], names: &[String], values: &BTreeMap<String, f64>, ke
     Ok(())
 }
 
+/// The key frames of `coordinates` (model coordinate names, one value per
+/// time) at `times`, as a smooth motion, with each column's configuration
+/// index: periodic with `period` (times within `[0, period)`, the first
+/// frame repeating at `period`), else holding its ends. `degrees` scales
+/// the rotational coordinates (not translations). Errors name `key`.
+fn key_frames(
+    model: &Model,
+    key: &str,
+    times: &[f64],
+    period: Option<f64>,
+    degrees: bool,
+    coordinates: &BTreeMap<String, Vec<f64>>,
+) -> Result<(crate::motion::KeyFrameMotion, Vec<usize>), SpecError> {
+    use crate::motion::{KeyFrameMotion, KeyFrames};
+    if let Some(p) = period {
+        if !(p.is_finite() && p > 0.0) {
+            return Err(bad(&format!("{key}.period"), format!("{p}, expected a positive duration in s")));
+        }
+        if let Some(&t) = times.iter().find(|&&t| !(0.0..p).contains(&t)) {
+            return Err(bad(&format!("{key}.times"), format!("{t} s is outside [0, period = {p} s)")));
+        }
+    }
+    let q_names = model.q_names();
+    let mut names = vec![];
+    let mut index = vec![];
+    let mut scale = vec![];
+    for (name, values) in coordinates {
+        let Some(i) = q_names.iter().position(|n| n == name) else {
+            return Err(bad(
+                &format!("{key}.coordinates"),
+                format!("\"{name}\" is not a coordinate of the model (e.g. hip_r_1x, knee_r, ankle_r)"),
+            ));
+        };
+        if values.len() != times.len() {
+            return Err(bad(
+                &format!("{key}.coordinates"),
+                format!("\"{name}\" has {} values for {} times", values.len(), times.len()),
+            ));
+        }
+        let body = (1..model.nbodies()).rev().find(|&b| model.idx_q(b) <= i).unwrap_or(1);
+        use crate::model::JointType;
+        let translation = match model.joint(body).kind() {
+            JointType::Prismatic { .. } => true,
+            JointType::Free | JointType::Spring6 => i - model.idx_q(body) < 3,
+            _ => false,
+        };
+        names.push(name.clone());
+        index.push(i);
+        scale.push(if degrees && !translation { std::f64::consts::PI / 180.0 } else { 1.0 });
+    }
+    let mut times = times.to_vec();
+    let mut values: Vec<Vec<f64>> = (0..times.len())
+        .map(|f| coordinates.values().zip(&scale).map(|(v, s)| v[f] * s).collect())
+        .collect();
+    if let Some(p) = period {
+        times.push(p);
+        if let Some(first) = values.first().cloned() {
+            values.push(first);
+        }
+    }
+    let motion = KeyFrameMotion::new(&KeyFrames { names, times, values, periodic: period.is_some() })
+        .map_err(|e| bad(key, e.to_string()))?;
+    Ok((motion, index))
+}
+
+/// The tracking controller of `[actuation]` on `model` from `q0`.
+fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::Tracking, SpecError> {
+    use crate::sim::{Reference, Residuals, Tracking, TrackingLaw};
+    let gain = |name: &str, x: Option<f64>, default: Option<f64>| -> Result<f64, SpecError> {
+        let key = format!("actuation.{name}");
+        match x.or(default) {
+            Some(x) if x.is_finite() && x >= 0.0 => Ok(x),
+            Some(x) => Err(bad(&key, format!("{x}, expected a non-negative number"))),
+            None => Err(bad(&key, format!("missing: the {} law needs it", a.law))),
+        }
+    };
+    let unused = |names: [(&str, Option<f64>); 2]| -> Result<(), SpecError> {
+        match names.iter().find(|(_, x)| x.is_some()) {
+            Some((n, _)) => Err(bad(&format!("actuation.{n}"), format!("is not a parameter of the {} law", a.law))),
+            None => Ok(()),
+        }
+    };
+    let law = match a.law.as_str() {
+        "pd" => {
+            unused([("frequency", a.frequency), ("damping_ratio", a.damping_ratio)])?;
+            TrackingLaw::Pd { stiffness: gain("stiffness", a.stiffness, None)?, damping: gain("damping", a.damping, None)? }
+        }
+        "computed-torque" => {
+            unused([("stiffness", a.stiffness), ("damping", a.damping)])?;
+            TrackingLaw::ComputedTorque {
+                frequency: gain("frequency", a.frequency, None)?,
+                damping_ratio: gain("damping_ratio", a.damping_ratio, Some(1.0))?,
+            }
+        }
+        other => return Err(bad("actuation.law", format!("\"{other}\", expected \"pd\" or \"computed-torque\""))),
+    };
+    let reference = match &a.reference {
+        None => Reference::hold(q0.to_vec()),
+        Some(r) => {
+            let (motion, _) = key_frames(model, "actuation.reference", &r.times, r.period, r.degrees, &r.coordinates)?;
+            let advance: Vec<(String, f64)> = r.advance.iter().map(|(k, v)| (k.clone(), *v)).collect();
+            Reference::new(model, q0.to_vec(), motion, &advance).map_err(|e| bad("actuation.reference", e.to_string()))?
+        }
+    };
+    let max = a.max_torque.unwrap_or(f64::INFINITY);
+    let mut t = Tracking::new(model, reference, law, max).map_err(|e| bad("actuation.max_torque", e.to_string()))?;
+    for (joint, &m) in &a.joint_max_torque {
+        let body = model
+            .joint_index(joint)
+            .ok_or_else(|| bad("actuation.joint_max_torque", format!("`{joint}` is not a joint of the model")))?;
+        t.limit_joint(model, body, m).map_err(|e| bad("actuation.joint_max_torque", e.to_string()))?;
+    }
+    if let Some(r) = a.residuals {
+        t = t
+            .with_residuals(model, Residuals { stiffness: r.stiffness, damping: r.damping })
+            .map_err(|e| bad("actuation.residuals", e.to_string()))?;
+    }
+    Ok(t)
+}
+
 /// The prescribed motion of `[motion]` on the human `model`.
 fn prescribed(model: &Model, m: &MotionSpec) -> Result<crate::motion::PrescribedMotion, SpecError> {
     use crate::motion::prescribed::Source;
-    use crate::motion::{GaitParameters, GaitPattern, KeyFrameMotion, KeyFrames};
+    use crate::motion::{GaitParameters, GaitPattern};
     for j in ["root", "hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"] {
         if model.joint_index(j).is_none() {
             return Err(bad("motion", format!("a prescribed motion needs the human body (no joint `{j}`)")));
@@ -866,41 +1241,14 @@ fn prescribed(model: &Model, m: &MotionSpec) -> Result<crate::motion::Prescribed
             Source::Gait(Box::new(GaitPattern::new(&p).map_err(|e| bad("motion.gait", e.to_string()))?))
         }
         (None, Some(k)) => {
-            if !(k.period.is_finite() && k.period > 0.0) {
-                return Err(bad("motion.keyframes.period", format!("{}, expected a positive duration in s", k.period)));
-            }
-            if let Some(&t) = k.times.iter().find(|&&t| !(0.0..k.period).contains(&t)) {
-                return Err(bad("motion.keyframes.times", format!("{t} s is outside [0, period = {} s)", k.period)));
-            }
-            let q_names = model.q_names();
-            let mut names = vec![];
-            let mut index = vec![];
-            for (name, values) in &k.coordinates {
-                let Some(i) = q_names.iter().position(|n| n == name) else {
-                    return Err(bad(
-                        "motion.keyframes.coordinates",
-                        format!("\"{name}\" is not a coordinate of the model (e.g. hip_r_1x, knee_r, ankle_r)"),
-                    ));
-                };
-                if values.len() != k.times.len() {
-                    return Err(bad(
-                        "motion.keyframes.coordinates",
-                        format!("\"{name}\" has {} values for {} times", values.len(), k.times.len()),
-                    ));
-                }
-                names.push(name.clone());
-                index.push(i);
-            }
-            let scale = if k.degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
-            let mut times = k.times.clone();
-            times.push(k.period);
-            let mut values: Vec<Vec<f64>> =
-                (0..k.times.len()).map(|f| k.coordinates.values().map(|v| v[f] * scale).collect()).collect();
-            if let Some(first) = values.first().cloned() {
-                values.push(first);
-            }
-            let motion = KeyFrameMotion::new(&KeyFrames { names, times, values, periodic: true })
-                .map_err(|e| bad("motion.keyframes", e.to_string()))?;
+            let (motion, index) = key_frames(
+                model,
+                "motion.keyframes",
+                &k.times,
+                Some(k.period),
+                k.degrees,
+                &k.coordinates,
+            )?;
             Source::KeyFrames(motion, index)
         }
         _ => return Err(bad("motion", "give either `gait` or `keyframes`")),

@@ -1,7 +1,9 @@
 //! Applied joint forces: none, a time table (linear between its rows, held
-//! beyond its ends), or a user function of `(t, q, v)`.
+//! beyond its ends), a tracking controller ([`super::tracking`]), or a
+//! user function of `(t, q, v)`.
 
-use crate::model::{JointType, Model};
+use super::tracking::Tracking;
+use crate::model::Model;
 
 /// A user function `f(t, q, v, tau)` adding generalized forces into `tau`
 /// (nv, native layout).
@@ -15,6 +17,8 @@ pub enum Actuation {
     None,
     /// A table of forces over time.
     Table(TorqueTable),
+    /// A tracking controller (PD or computed torque about a reference).
+    Tracking(Box<Tracking>),
     /// A function of time and state (a controller).
     Function(ActuationFn),
 }
@@ -24,17 +28,21 @@ impl std::fmt::Debug for Actuation {
         match self {
             Actuation::None => write!(f, "None"),
             Actuation::Table(t) => f.debug_tuple("Table").field(t).finish(),
+            Actuation::Tracking(_) => write!(f, "Tracking(..)"),
             Actuation::Function(_) => write!(f, "Function(..)"),
         }
     }
 }
 
 impl Actuation {
-    /// Adds the applied forces at `(t, q, v)` into `tau` (nv).
-    pub fn apply(&mut self, t: f64, q: &[f64], v: &[f64], tau: &mut [f64]) {
+    /// Adds the applied forces at `(t, q, v)` into `tau` (nv), which holds
+    /// every other generalized force at the state on entry (a
+    /// computed-torque controller cancels them).
+    pub fn apply(&mut self, model: &Model, t: f64, q: &[f64], v: &[f64], tau: &mut [f64]) {
         match self {
             Actuation::None => {}
             Actuation::Table(table) => table.add_into(t, tau),
+            Actuation::Tracking(c) => c.apply(model, t, q, v, tau),
             Actuation::Function(f) => f(t, q, v, tau),
         }
     }
@@ -44,30 +52,29 @@ impl Actuation {
     /// (N·m/rad) and damping `D` (N·m·s/rad) on every rotational dof of
     /// every joint but free joints (the floating root); the translations
     /// of spring joints keep their own springs. `q ⊖ q_ref` is each
-    /// joint's `difference` (the rotation vector for quaternions).
+    /// joint's `difference` (the rotation vector for quaternions). A
+    /// [`Tracking`] controller with a constant reference and no limits.
     pub fn hold_pose(model: &Model, q_ref: Vec<f64>, stiffness: f64, damping: f64) -> Self {
-        let mut held = vec![]; // (joint type, idx_q, idx_v, rotational nv)
-        for i in 1..model.nbodies() {
-            let kind = model.joint(i).kind();
-            let nv_rot = match kind {
-                JointType::Free | JointType::Fixed | JointType::Prismatic { .. } => 0,
-                JointType::Spring6 => 3,
-                _ => kind.nv(),
-            };
-            if nv_rot > 0 {
-                held.push((kind.clone(), model.idx_q(i), model.idx_v(i), nv_rot));
-            }
+        Tracking::hold(model, q_ref, stiffness, damping).into()
+    }
+
+    /// The velocity coordinates the forces drive (a table's columns, a
+    /// controller's actuated coordinates; none for a user function, whose
+    /// reach is unknown).
+    pub fn dofs(&self) -> &[usize] {
+        match self {
+            Actuation::Table(t) => &t.dofs,
+            Actuation::Tracking(c) => c.actuated(),
+            Actuation::None | Actuation::Function(_) => &[],
         }
-        let mut diff = [0.0; 6];
-        Actuation::Function(Box::new(move |_t, q, v, tau| {
-            for (kind, iq, iv, nr) in &held {
-                let (iq, iv, nq) = (*iq, *iv, kind.nq());
-                kind.difference(&q_ref[iq..iq + nq], &q[iq..iq + nq], &mut diff[..kind.nv()]);
-                for k in 0..*nr {
-                    tau[iv + k] -= stiffness * diff[k] + damping * v[iv + k];
-                }
-            }
-        }))
+    }
+
+    /// The tracking controller, if the forces are one.
+    pub fn tracking(&self) -> Option<&Tracking> {
+        match self {
+            Actuation::Tracking(c) => Some(c),
+            _ => None,
+        }
     }
 
     /// Times at which the forces' derivative jumps (a table's rows): the

@@ -28,6 +28,8 @@ pub struct JointForces {
     /// Per finite bound, whether it acts (see [`JointLimits::forces`]).
     engaged: Vec<bool>,
     zero_v: Vec<f64>,
+    /// What the actuation added at the last evaluation (nv).
+    applied: Vec<f64>,
 }
 
 impl JointForces {
@@ -41,6 +43,7 @@ impl JointForces {
             contacts: None,
             engaged: vec![],
             zero_v: vec![0.0; model.nv()],
+            applied: vec![0.0; model.nv()],
         }
     }
 
@@ -63,20 +66,32 @@ impl JointForces {
     ) -> Result<(), SystemError> {
         if self.zero_v.len() != model.nv() {
             self.zero_v = vec![0.0; model.nv()];
+            self.applied = vec![0.0; model.nv()];
         }
         let vd = if self.damping { v } else { &self.zero_v };
         passive_forces(model, q, vd, tau).map_err(|e| SystemError::Stop(e.to_string()))?;
         if let Some(l) = &self.limits {
             l.forces(model, q, v, &self.engaged, tau);
         }
-        self.actuation.apply(t, q, v, tau);
         if let Some(c) = &mut self.contacts {
             c.add_forces(model, q, v, tau);
+        }
+        // the actuation last: a computed-torque controller sees the rest
+        self.applied.copy_from_slice(tau);
+        self.actuation.apply(model, t, q, v, tau);
+        for (a, t) in self.applied.iter_mut().zip(tau.iter()) {
+            *a = t - *a;
         }
         if let Some(k) = tau.iter().position(|x| !x.is_finite()) {
             return Err(SystemError::Illegal(format!("joint force {k} is {} at t = {t} s", tau[k])));
         }
         Ok(())
+    }
+
+    /// The generalized forces the actuation applied at the last
+    /// [`Self::evaluate`] (nv; N·m or N).
+    pub fn applied(&self) -> &[f64] {
+        &self.applied
     }
 
     /// Energy stored in the joint springs, limit springs and compliant

@@ -4,7 +4,7 @@
 
 use super::forces::JointForces;
 use crate::Data;
-use crate::algorithms::{forward_kinematics_vel, gravitational_potential_energy, kinetic_energy};
+use crate::algorithms::{centroidal_momentum, forward_kinematics_vel, gravitational_potential_energy, kinetic_energy};
 use crate::contact::{Contacts, Environment};
 use crate::model::Model;
 use nalgebra::Vector3;
@@ -26,7 +26,11 @@ pub const SPEED: &str = "_speed";
 /// name speeds: `knee_r` is the angle, rad, and `knee_r_speed` its rate,
 /// rad/s), and every body's mass-centre world position as
 /// `<body>_com_x`, `<body>_com_y`, `<body>_com_z`, and the whole body's
-/// as `com_x`, `com_y`, `com_z` (m).
+/// as `com_x`, `com_y`, `com_z` (m); the mass-centre world velocity of
+/// every body on a free joint (the root, a ball) as `<body>_com_vx|vy|vz`
+/// (m/s); the whole model's linear momentum
+/// `linear_momentum_x|y|z` (kg·m/s) and angular momentum about its mass
+/// centre `angular_momentum_x|y|z` (kg·m²/s), world axes.
 ///
 /// With contacts: per contact group (`foot_r`, `foot_l` ...) the reaction
 /// of its surface as `grf_<group>_x|y|z` (N, world), the centre of
@@ -37,6 +41,12 @@ pub const SPEED: &str = "_speed";
 /// `max_penetration`, the deepest penetration over all contacts (m); and
 /// per handhold the force its grip takes, `grip_<name>_x|y|z` (N, world,
 /// on the holding body).
+///
+/// With applied forces that drive known coordinates (a torque table, a
+/// tracking controller): per driven velocity coordinate its applied force
+/// `<coordinate>_torque` (N·m or N); with root residual actuators their
+/// force `residual_force_x|y|z` (N) and moment about the root's origin
+/// `residual_moment_x|y|z` (N·m), world axes.
 #[derive(Clone, Debug)]
 pub struct Recording {
     columns: Vec<String>,
@@ -58,6 +68,12 @@ impl Recording {
             }
         }
         columns.extend(["com_x", "com_y", "com_z"].map(String::from));
+        for b in free_bodies(model) {
+            columns.extend(["x", "y", "z"].map(|a| format!("{}_com_v{a}", model.body_names()[b])));
+        }
+        for m in ["linear", "angular"] {
+            columns.extend(["x", "y", "z"].map(|a| format!("{m}_momentum_{a}")));
+        }
         if let Some(env) = env {
             for g in env.groups() {
                 for q in ["grf", "cop"] {
@@ -136,6 +152,12 @@ pub(crate) struct Recorder {
     /// Per group column block: the summed force, moment about the first
     /// contact's surface point, and that point and normal.
     groups: Vec<GroupSum>,
+    /// The first of the applied-force columns, and whether residual
+    /// columns follow them.
+    applied_at: usize,
+    residuals: bool,
+    /// Work space of the force evaluation (nv).
+    tau: Vec<f64>,
 }
 
 /// A contact group's reactions, summed.
@@ -149,14 +171,32 @@ struct GroupSum {
 impl Recorder {
     pub(crate) fn new(model: &Model, forces: &JointForces) -> Self {
         let env = forces.contacts.as_ref().map(Contacts::environment);
-        let recording = Recording::new(model, env);
+        let mut recording = Recording::new(model, env);
+        let applied_at = recording.columns.len();
+        let names = model.v_names();
+        recording.columns.extend(forces.actuation.dofs().iter().map(|&k| format!("{}_torque", names[k])));
+        let residuals = forces.actuation.tracking().is_some_and(|t| t.has_residuals());
+        if residuals {
+            for m in ["force", "moment"] {
+                recording.columns.extend(["x", "y", "z"].map(|a| format!("residual_{m}_{a}")));
+            }
+        }
         let n = recording.columns.len();
         let names = env.map(Environment::groups).unwrap_or_default();
         let group_of = env.map_or(vec![], |e| {
             e.contacts.iter().map(|c| c.group.as_ref().and_then(|g| names.iter().position(|n| n == g))).collect()
         });
         let empty = GroupSum { force: Vector3::zeros(), moment: Vector3::zeros(), plane: None };
-        Recorder { recording, data: model.data(), row: vec![0.0; n], group_of, groups: vec![empty; names.len()] }
+        Recorder {
+            recording,
+            data: model.data(),
+            row: vec![0.0; n],
+            group_of,
+            groups: vec![empty; names.len()],
+            applied_at,
+            residuals,
+            tau: vec![0.0; model.nv()],
+        }
     }
 
     /// Appends the sample at `t` of the reduced state `(q, v)`.
@@ -185,11 +225,39 @@ impl Recorder {
         com /= model.total_mass();
         r[c..c + 3].copy_from_slice(com.as_slice());
         c += 3;
+        for b in free_bodies(model) {
+            r[c..c + 3].copy_from_slice(d.com_velocity(b).as_slice());
+            c += 3;
+        }
+        let h = centroidal_momentum(model, d, q, v).map_or([Vector3::repeat(f64::NAN); 2], |h| [h.lin, h.ang]);
+        r[c..c + 3].copy_from_slice(h[0].as_slice());
+        r[c + 3..c + 6].copy_from_slice(h[1].as_slice());
+        c += 6;
         if let Some(contacts) = &forces.contacts {
             contact_columns(contacts, &self.group_of, &mut self.groups, &mut r[c..]);
         }
+        // the applied forces at the sample (an evaluation of the force model)
+        let dofs = forces.actuation.dofs();
+        if !dofs.is_empty() || self.residuals {
+            let _ = forces.evaluate(model, t, q, v, &mut self.tau);
+            let mut c = self.applied_at;
+            for &k in forces.actuation.dofs() {
+                r[c] = forces.applied()[k];
+                c += 1;
+            }
+            if let Some(t) = forces.actuation.tracking().filter(|_| self.residuals) {
+                let [f, m] = t.residual();
+                r[c..c + 3].copy_from_slice(f.as_slice());
+                r[c + 3..c + 6].copy_from_slice(m.as_slice());
+            }
+        }
         self.recording.values.extend_from_slice(r);
     }
+}
+
+/// The bodies on free joints (the floating root, balls).
+fn free_bodies(model: &Model) -> impl Iterator<Item = usize> + '_ {
+    (1..model.nbodies()).filter(|&b| matches!(model.joint(b).kind(), crate::model::JointType::Free))
 }
 
 /// The contact columns of [`Recording`] from the contacts' reactions

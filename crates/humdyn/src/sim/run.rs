@@ -262,6 +262,11 @@ pub struct ContactEvent {
     pub from: ContactStatus,
     /// Its status after.
     pub to: ContactStatus,
+    /// The velocity of the contact's point relative to its surface after
+    /// the event (after an impact's jump), world, m/s.
+    pub velocity: Vector3<f64>,
+    /// Its component along the surface normal, m/s (negative: approaching).
+    pub normal_velocity: f64,
 }
 
 /// What handling one event did.
@@ -600,17 +605,21 @@ fn drive<S: Simulated, I: Integrator<S>>(
                 limit_events += handled.limit as u64;
                 impacts.extend(handled.impacts);
                 reparameterizations += handled.reparameterizations as u64;
-                for c in handled.contacts {
-                    contact_events.push(ContactEvent {
-                        t,
-                        contact: sys
-                            .forces()
-                            .contacts
-                            .as_ref()
-                            .map_or(String::new(), |s| s.environment().contacts[c.contact].name.clone()),
-                        from: c.from,
-                        to: c.to,
-                    });
+                if !handled.contacts.is_empty() {
+                    sys.reduced(&y, &mut out.q, &mut out.v);
+                }
+                if let Some(contacts) = sys.forces_mut().contacts.as_mut() {
+                    for c in handled.contacts {
+                        let (touch, velocity) = contacts.touch_at(&model, c.contact, &out.q, &out.v);
+                        contact_events.push(ContactEvent {
+                            t,
+                            contact: contacts.environment().contacts[c.contact].name.clone(),
+                            from: c.from,
+                            to: c.to,
+                            velocity,
+                            normal_velocity: velocity.dot(&touch.normal),
+                        });
+                    }
                 }
             }
             // at a breakpoint the forces' slope jumps: no history across it
