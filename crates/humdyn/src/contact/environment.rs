@@ -215,11 +215,22 @@ impl Environment {
     ) -> Result<&mut Self, EnvironmentError> {
         let law = law.into();
         for side in ["r", "l"] {
-            let names = ["heel", "met1", "met5", "toe"].map(|p| format!("{p}_{side}"));
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            self.add_site_contacts(model, &names, surface, law, Some(&format!("foot_{side}")))?;
+            self.add_human_foot(model, side, surface, law)?;
         }
         Ok(self)
+    }
+
+    /// One foot's contacts (`side` `r` or `l`) as [`Self::add_human_feet`].
+    pub fn add_human_foot(
+        &mut self,
+        model: &Model,
+        side: &str,
+        surface: usize,
+        law: impl Into<ContactLaw>,
+    ) -> Result<&mut Self, EnvironmentError> {
+        let names = ["heel", "met1", "met5", "toe"].map(|p| format!("{p}_{side}"));
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        self.add_site_contacts(model, &names, surface, law.into(), Some(&format!("foot_{side}")))
     }
 
     /// A contact for every ellipsoid and sphere shape of the model's

@@ -28,7 +28,7 @@
 //! [environment]             # ground contact (leave the section out for none)
 //! ground_height = 0.0       # m
 //! ground_normal = [0.0, 0.0, 1.0]
-//! feet = true               # the human model's heel, metatarsal and toe contacts
+//! feet = true               # the human model's heel, metatarsal and toe contacts (or "left", "right": one foot)
 //! segments = false          # every segment ellipsoid touches the ground too
 //! sites = []                # other sites of the model as point contacts
 //! penetration_bound = 0.05  # m: deeper stops the run
@@ -419,8 +419,10 @@ pub struct EnvironmentSpec {
     pub ground_height: f64,
     /// Its outward normal (tilted ground when not +z).
     pub ground_normal: [f64; 3],
-    /// The human model's foot contacts (heel, metatarsal heads, toe).
-    pub feet: bool,
+    /// The human model's foot contacts (heel, metatarsal heads, toe):
+    /// `true`, `false`, or one foot, `"left"` or `"right"` (the other
+    /// swings clear of the ground: a kicking foot).
+    pub feet: FeetSpec,
     /// Every segment shape as a contact too.
     pub segments: bool,
     /// Sites of the model that touch the ground (point contacts).
@@ -438,6 +440,16 @@ pub struct EnvironmentSpec {
     /// Balls: free bodies the feet can kick, resting on or flying over the
     /// ground.
     pub ball: Vec<BallSpec>,
+}
+
+/// `[environment] feet`: both feet, none, or one.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(untagged, expecting = "true, false, \"left\" or \"right\"")]
+pub enum FeetSpec {
+    /// Both feet or none.
+    Both(bool),
+    /// One foot: `left` or `right`.
+    One(String),
 }
 
 /// `[environment] trampoline = { ... }`: a bed of moving mass on springs
@@ -552,7 +564,7 @@ impl Default for EnvironmentSpec {
         EnvironmentSpec {
             ground_height: 0.0,
             ground_normal: [0.0, 0.0, 1.0],
-            feet: true,
+            feet: FeetSpec::Both(true),
             segments: false,
             sites: vec![],
             penetration_bound: Environment::default().penetration_bound,
@@ -600,8 +612,17 @@ fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contact
         }
         _ => ground,
     };
-    if e.feet {
-        env.add_human_feet(model, feet_surface, law).map_err(|err| {
+    let sides: &[&str] = match &e.feet {
+        FeetSpec::Both(true) => &["r", "l"],
+        FeetSpec::Both(false) => &[],
+        FeetSpec::One(s) if s == "right" => &["r"],
+        FeetSpec::One(s) if s == "left" => &["l"],
+        FeetSpec::One(s) => {
+            return Err(bad("environment.feet", format!("\"{s}\", expected true, false, \"left\" or \"right\"")));
+        }
+    };
+    for side in sides {
+        env.add_human_foot(model, side, feet_surface, law).map_err(|err| {
             bad("environment.feet", format!("{err}: the foot contacts are the human model's (set feet = false)"))
         })?;
     }
