@@ -71,7 +71,9 @@ pub fn key_figures(table: &Table, events: &[ContactEvent], env: Option<&Environm
     f.insert("flight_phases".into(), json!(airborne.len()));
     let longest = airborne.iter().filter_map(|(a, b)| b.map(|b| b - a)).fold(0.0, f64::max);
     f.insert("flight_time_max_s".into(), json!(longest));
-    let touchdowns: Vec<f64> = phases.iter().filter_map(|(_, b)| *b).collect();
+    // touchdowns whose impact window the run covers
+    let t_end = time.last().copied().unwrap_or(t0);
+    let touchdowns: Vec<f64> = phases.iter().filter_map(|(_, b)| *b).filter(|&t| t + IMPACT_WINDOW <= t_end).collect();
     f.insert("touchdowns".into(), json!(touchdowns.len()));
     // the impact at each touchdown: the peak vertical reaction of the feet
     // within the window after it, in body weights

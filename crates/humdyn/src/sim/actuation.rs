@@ -77,6 +77,14 @@ impl Actuation {
         }
     }
 
+    /// The tracking controller, if the forces are one, mutably.
+    pub fn tracking_mut(&mut self) -> Option<&mut Tracking> {
+        match self {
+            Actuation::Tracking(c) => Some(c),
+            _ => None,
+        }
+    }
+
     /// Times at which the forces' derivative jumps (a table's rows): the
     /// integrators step onto them rather than across.
     pub fn breakpoints(&self) -> &[f64] {

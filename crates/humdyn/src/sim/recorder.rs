@@ -46,7 +46,9 @@ pub const SPEED: &str = "_speed";
 /// tracking controller): per driven velocity coordinate its applied force
 /// `<coordinate>_torque` (N·m or N); with root residual actuators their
 /// force `residual_force_x|y|z` (N) and moment about the root's origin
-/// `residual_moment_x|y|z` (N·m), world axes.
+/// `residual_moment_x|y|z` (N·m), world axes; with a tracking
+/// controller, each coordinate its key frames drive as
+/// `<coordinate>_reference` (rad or m).
 #[derive(Clone, Debug)]
 pub struct Recording {
     columns: Vec<String>,
@@ -156,8 +158,9 @@ pub(crate) struct Recorder {
     /// columns follow them.
     applied_at: usize,
     residuals: bool,
-    /// Work space of the force evaluation (nv).
+    /// Work space of the force evaluation (nv) and of the reference (nq).
     tau: Vec<f64>,
+    reference: Vec<f64>,
 }
 
 /// A contact group's reactions, summed.
@@ -181,6 +184,9 @@ impl Recorder {
                 recording.columns.extend(["x", "y", "z"].map(|a| format!("residual_{m}_{a}")));
             }
         }
+        let q_names = model.q_names();
+        let followed: Vec<usize> = forces.actuation.tracking().map_or(vec![], |t| t.reference_coordinates().to_vec());
+        recording.columns.extend(followed.iter().map(|&k| format!("{}_reference", q_names[k])));
         let n = recording.columns.len();
         let names = env.map(Environment::groups).unwrap_or_default();
         let group_of = env.map_or(vec![], |e| {
@@ -196,6 +202,7 @@ impl Recorder {
             applied_at,
             residuals,
             tau: vec![0.0; model.nv()],
+            reference: vec![0.0; model.nq()],
         }
     }
 
@@ -249,6 +256,15 @@ impl Recorder {
                 let [f, m] = t.residual();
                 r[c..c + 3].copy_from_slice(f.as_slice());
                 r[c + 3..c + 6].copy_from_slice(m.as_slice());
+                c += 6;
+            }
+            if let Some(tr) = forces.actuation.tracking_mut() {
+                self.reference.resize(nq, 0.0);
+                tr.reference_at(model, t, &mut self.reference);
+                for &k in tr.reference_coordinates() {
+                    r[c] = self.reference[k];
+                    c += 1;
+                }
             }
         }
         self.recording.values.extend_from_slice(r);

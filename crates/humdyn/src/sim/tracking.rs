@@ -370,6 +370,17 @@ impl Tracking {
         &self.actuated
     }
 
+    /// The configuration indices the reference's key frames drive.
+    pub fn reference_coordinates(&self) -> &[usize] {
+        &self.reference.q_index
+    }
+
+    /// The reference configuration at time `t` into `q` (nq).
+    pub fn reference_at(&mut self, model: &Model, t: f64, q: &mut [f64]) {
+        let Tracking { reference, vr, ar, .. } = self;
+        reference.eval(model, t, q, vr, ar);
+    }
+
     /// Whether residual actuators are on.
     pub fn has_residuals(&self) -> bool {
         self.residuals.is_some()
