@@ -84,6 +84,19 @@ fn prescribed_motion_keys_are_checked_with_their_lines() {
             (tramp.replace("mass = 5.0", "mass = -5.0"), "environment.trampoline.mass"),
             (tramp.replace("height = 0.0 }", "height = 0.0, springs = 4 }"), "unknown field `springs`"),
         ])
+        .chain({
+            let kick = std::fs::read_to_string(common::repo().join("scenarios/soccer-kick.toml")).unwrap();
+            let jump = std::fs::read_to_string(common::repo().join("scenarios/vertical-jump.toml")).unwrap();
+            [
+                (kick.replace("restitution = 0.6", "restitution = 1.6"), "environment.ball[0].restitution"),
+                (kick.replace("mass = 0.43", "mass = 0.0"), "environment.ball[0].mass"),
+                (kick.replace("feet = \"left\"", "feet = \"both\""), "environment.feet"),
+                (kick.replace("frequency = 8.0", "stiffness = 8.0"), "actuation.stiffness"),
+                (jump.replace("knee_r = [", "knee_q = ["), "actuation.reference.coordinates"),
+                (jump.replace("ankle_l = 250.0", "ankle = 250.0"), "actuation.joint_max_torque"),
+                (jump.replace("during = \"flight\"", "during = \"air\""), "check[3].during"),
+            ]
+        })
         .collect();
     for (k, (text, expected)) in cases.iter().enumerate() {
         let path = tmp(&format!("bad_scenario_{k}.toml"));
@@ -91,6 +104,9 @@ fn prescribed_motion_keys_are_checked_with_their_lines() {
         let e = fails(&["run", s(&path), "-o", s(&tmp("bad_out"))]);
         assert!(e.contains(expected), "case {k}: expected `{expected}` in: {e}");
         assert!(e.contains(&format!("bad_scenario_{k}.toml:")), "case {k}: the error names the file: {e}");
+        // and the line of the key, where the key is written out
+        let line = e.split(&format!("bad_scenario_{k}.toml:")).nth(1).and_then(|r| r.split(':').next()).unwrap_or("");
+        assert!(line.parse::<u32>().is_ok_and(|l| l > 0), "case {k}: the error names the line: {e}");
     }
 }
 

@@ -44,11 +44,13 @@ fn max_diff(a: &Outcome, b: &Outcome, pattern: &str) -> (f64, String) {
     assert_eq!(a.recording.len(), b.recording.len());
     let mut worst = (0.0, String::new());
     for (c, name) in a.recording.columns().iter().enumerate() {
+        // the columns both runs have (a torque table adds its own)
+        let Some(cb) = b.recording.columns().iter().position(|n| n == name) else { continue };
         if !name.contains(pattern) {
             continue;
         }
         for r in 0..a.recording.len() {
-            let d = (a.recording.row(r)[c] - b.recording.row(r)[c]).abs();
+            let d = (a.recording.row(r)[c] - b.recording.row(r)[cb]).abs();
             if d > worst.0 {
                 worst = (d, name.clone());
             }

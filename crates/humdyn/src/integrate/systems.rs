@@ -159,6 +159,14 @@ pub trait MechanicalSystem {
     fn events(&mut self, _t: f64, _q: &[f64], _v: &[f64], _g: &mut [f64]) {}
 }
 
+/// The typical magnitude of a mechanical system's coordinates and rates
+/// for finite differences (m, rad, m/s, rad/s): a millimetre or milliradian
+/// — large enough that a coordinate at zero under a tight absolute
+/// tolerance is not perturbed below the round-off of the accelerations,
+/// small enough that a perturbation stays near the closed chains'
+/// constraint manifold (1 fails the rigid contacts' Newton iterations).
+const MECHANICAL_TYPICAL: f64 = 1e-3;
+
 /// A mechanical system seen as the first-order ODE of `y = (q, v)`.
 #[derive(Clone, Debug)]
 pub struct Mechanical<M>(pub M);
@@ -181,11 +189,9 @@ impl<M: MechanicalSystem> OdeSystem for Mechanical<M> {
         self.0.project(t, q, v)
     }
 
-    /// Coordinates and rates of order 1 (m, rad, m/s, rad/s): a coordinate
-    /// at zero under a tight absolute tolerance is not perturbed below the
-    /// round-off of the accelerations.
+    /// [`MECHANICAL_TYPICAL`] for every coordinate and rate.
     fn typical(&self, out: &mut [f64]) {
-        out.iter_mut().for_each(|x| *x = 1.0);
+        out.iter_mut().for_each(|x| *x = MECHANICAL_TYPICAL);
     }
 
     fn event_count(&self) -> usize {

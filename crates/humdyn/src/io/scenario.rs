@@ -1361,6 +1361,55 @@ mod tests {
                 "output.stats",
             ),
         ];
+        let h = "[body]\nhuman = { height = 1.7, mass = 70.0, sex = \"male\", variants = [\"euler\"] }\n";
+        let extra = [
+            ("[actuation]\nlaw = \"pid\"\n", "actuation.law"),
+            ("[actuation]\nlaw = \"computed-torque\"\n", "actuation.frequency"),
+            ("[actuation]\nlaw = \"computed-torque\"\nfrequency = 5.0\nstiffness = 1.0\n", "actuation.stiffness"),
+            ("[actuation]\nlaw = \"pd\"\nstiffness = -1.0\ndamping = 1.0\n", "actuation.stiffness"),
+            ("[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\nmax_torque = 0.0\n", "actuation.max_torque"),
+            (
+                "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\njoint_max_torque = { elbow = 3.0 }\n",
+                "actuation.joint_max_torque",
+            ),
+            (
+                "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\n[actuation.reference]\ntimes = [0.0, 1.0]\ncoordinates = { root_qw = [1.0, 1.0] }\n",
+                "actuation.reference",
+            ),
+            (
+                "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\n[actuation.reference]\ntimes = [0.0, 1.0]\ncoordinates = { knee = [1.0, 1.0] }\n",
+                "actuation.reference.coordinates",
+            ),
+            (
+                "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\n[forces]\nhold_pose = { stiffness = 1.0, damping = 1.0 }\n",
+                "actuation",
+            ),
+            ("[environment]\n[[environment.ball]]\nmass = -1.0\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\n", "environment.ball[0].mass"),
+            (
+                "[environment]\n[[environment.ball]]\nmass = 0.4\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\nrestitution = 1.5\n",
+                "environment.ball[0].restitution",
+            ),
+            (
+                "[environment]\n[[environment.ball]]\nmass = 0.4\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\nimpact_speed = 3.0\n",
+                "environment.ball[0].impact_speed",
+            ),
+            ("[environment]\nfeet = \"middle\"\n", "environment.feet"),
+            (
+                "[[check]]\nname = \"x\"\ncolumn = \"com_z\"\nstatistic = \"max\"\nduring = \"night\"\nmax = 1.0\n",
+                "check[0].during",
+            ),
+        ];
+        for (tail, key) in extra {
+            let text = format!("{h}{tail}");
+            let spec = parse(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
+            match Scenario::from_spec(&spec, Path::new(".")) {
+                Err(ResolveError::Spec(e)) => {
+                    assert_eq!(e.key, key, "{text}: {e}");
+                    assert!(line_of(&text, &e.key) > 0 || key == "actuation.frequency", "{text}: no line for {key}");
+                }
+                other => panic!("{text}: {other:?}"),
+            }
+        }
         for (text, key) in cases {
             let spec = parse(text).unwrap();
             match Scenario::from_spec(&spec, Path::new(".")) {

@@ -165,6 +165,10 @@ impl DaeSystem for BodyDae<'_> {
     }
 
     fn sparsity(&self) -> Option<Sparsity> {
+        // forces that reach beyond a body's tree neighbours: full columns
+        if !self.body.forces.are_local() {
+            return None;
+        }
         let (n, m) = self.sizes();
         let nb = self.body.nbodies();
         let model = self.body.model;

@@ -88,6 +88,25 @@ impl JointForces {
         Ok(())
     }
 
+    /// Whether every force acts within a joint or between a body and the
+    /// world, its tree neighbours or itself — what the body formulation's
+    /// grouped finite differences assume. Not so for a computed-torque
+    /// controller (every joint's torque depends on the whole state), a
+    /// user function (its reach is unknown) or a contact with a moving
+    /// surface (a foot on a ball or a bed).
+    pub fn are_local(&self) -> bool {
+        let actuation = match &self.actuation {
+            Actuation::None | Actuation::Table(_) => true,
+            Actuation::Tracking(t) => t.is_local(),
+            Actuation::Function(_) => false,
+        };
+        let contacts = self.contacts.as_ref().is_none_or(|c| {
+            let env = c.environment();
+            env.contacts.iter().all(|k| env.surfaces[k.surface].body == 0)
+        });
+        actuation && contacts
+    }
+
     /// The generalized forces the actuation applied at the last
     /// [`Self::evaluate`] (nv; N·m or N).
     pub fn applied(&self) -> &[f64] {

@@ -381,6 +381,12 @@ impl Tracking {
         reference.eval(model, t, q, vr, ar);
     }
 
+    /// Whether each joint's torque depends on that joint's state alone
+    /// (the PD law; the computed-torque law couples them all).
+    pub fn is_local(&self) -> bool {
+        matches!(self.law, TrackingLaw::Pd { .. })
+    }
+
     /// Whether residual actuators are on.
     pub fn has_residuals(&self) -> bool {
         self.residuals.is_some()
