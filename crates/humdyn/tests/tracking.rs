@@ -104,8 +104,9 @@ fn computed_torque_holds_a_standing_body_on_compliant_ground_to_round_off() {
     let tracking = Tracking::new(&model, Reference::hold(q0.clone()), law, f64::INFINITY).unwrap();
     let actuated: Vec<usize> = tracking.actuated().to_vec();
     forces.actuation = tracking.into();
-    let out = simulate(&model, forces, &settings(Formulation::Reduced, 0.3, 1e-9), &q0, &vec![0.0; model.nv()], &mut |_| {})
-        .unwrap();
+    let out =
+        simulate(&model, forces, &settings(Formulation::Reduced, 0.3, 1e-9), &q0, &vec![0.0; model.nv()], &mut |_| {})
+            .unwrap();
     let v_names = model.v_names();
     let mut worst: f64 = 0.0;
     for &k in &actuated {
@@ -146,8 +147,11 @@ fn pd_tracking_of_one_joint_is_a_damped_oscillator_and_its_torque_is_clamped() {
     let mut forces = JointForces::new(&model);
     forces.damping = false;
     forces.actuation =
-        Tracking::new(&model, reference(0.4), TrackingLaw::Pd { stiffness: k, damping: d }, f64::INFINITY).unwrap().into();
-    let out = simulate(&model, forces, &settings(Formulation::Reduced, 2.0, 1e-11), &[0.4], &[0.0], &mut |_| {}).unwrap();
+        Tracking::new(&model, reference(0.4), TrackingLaw::Pd { stiffness: k, damping: d }, f64::INFINITY)
+            .unwrap()
+            .into();
+    let out =
+        simulate(&model, forces, &settings(Formulation::Reduced, 2.0, 1e-11), &[0.4], &[0.0], &mut |_| {}).unwrap();
     // i ë + d ė + k e = 0 from e(0) = 0.4, ė(0) = 0
     let (wn, z) = ((k / i).sqrt(), d / (2.0 * (k * i).sqrt()));
     let wd = wn * (1.0 - z * z).sqrt();
@@ -194,14 +198,21 @@ fn residual_actuators_carry_the_weight_of_a_body_held_in_the_air() {
     let residuals = Residuals { stiffness: [kl, kr], damping: [2.0 * (kl * m).sqrt(), 2.0 * (kr * 12.0).sqrt()] };
     let law = TrackingLaw::ComputedTorque { frequency: 6.0, damping_ratio: 1.0 };
     let mut forces = JointForces::new(&model);
-    forces.actuation =
-        Tracking::new(&model, Reference::hold(q0.clone()), law, f64::INFINITY).unwrap().with_residuals(&model, residuals).unwrap().into();
+    forces.actuation = Tracking::new(&model, Reference::hold(q0.clone()), law, f64::INFINITY)
+        .unwrap()
+        .with_residuals(&model, residuals)
+        .unwrap()
+        .into();
     let out =
-        simulate(&model, forces, &settings(Formulation::Reduced, 2.0, 1e-9), &q0, &vec![0.0; model.nv()], &mut |_| {}).unwrap();
+        simulate(&model, forces, &settings(Formulation::Reduced, 2.0, 1e-9), &q0, &vec![0.0; model.nv()], &mut |_| {})
+            .unwrap();
     let fz = *column(&out, "residual_force_z").last().unwrap();
     let weight = m * 9.81;
     let sag = q0[2] - column(&out, "root_z").last().unwrap();
-    println!("residual {fz:.4} N against the weight {weight:.4} N; the pelvis sags {sag:.5} m (m g / K = {:.5})", weight / kl);
+    println!(
+        "residual {fz:.4} N against the weight {weight:.4} N; the pelvis sags {sag:.5} m (m g / K = {:.5})",
+        weight / kl
+    );
     assert!((fz - weight).abs() < 1e-3 * weight, "{fz} vs {weight}");
     assert!((sag - weight / kl).abs() < 0.02 * weight / kl, "{sag}");
 }

@@ -58,7 +58,12 @@ fn flights(events: &[ContactEvent], env: &Environment, t0: f64) -> Vec<(f64, Opt
 
 /// The key figures of a run: `table` its samples, `events` its contact
 /// events, `env` its contacts, `weight` the body's weight (N).
-pub fn key_figures(table: &Table, events: &[ContactEvent], env: Option<&Environment>, weight: f64) -> Map<String, Value> {
+pub fn key_figures(
+    table: &Table,
+    events: &[ContactEvent],
+    env: Option<&Environment>,
+    weight: f64,
+) -> Map<String, Value> {
     let mut f = Map::new();
     f.insert("body_weight_n".into(), json!(weight));
     let time = table.column("time").unwrap_or_default();
@@ -100,7 +105,8 @@ pub fn key_figures(table: &Table, events: &[ContactEvent], env: Option<&Environm
     }
     // angular momentum about the mass centre in flight: its largest change
     // from the first sample of each flight (norm, kg·m²/s)
-    let l: Vec<Vec<f64>> = ["x", "y", "z"].iter().filter_map(|a| table.column(&format!("angular_momentum_{a}"))).collect();
+    let l: Vec<Vec<f64>> =
+        ["x", "y", "z"].iter().filter_map(|a| table.column(&format!("angular_momentum_{a}"))).collect();
     if l.len() == 3 && !airborne.is_empty() {
         let mut drift: f64 = 0.0;
         let mut samples = 0usize;
@@ -145,9 +151,10 @@ fn residual_figures(table: &Table, f: &mut Map<String, Value>) {
 fn ball_figures(table: &Table, hits: &[Collision], time: &[f64], f: &mut Map<String, Value>) {
     let mut done: Vec<String> = vec![];
     for c in hits {
-        let Some((ball, foot)) = FEET.iter().find_map(|foot| {
-            c.contact.strip_suffix(&format!("_{foot}")).map(|b| (b.to_string(), foot.to_string()))
-        }) else {
+        let Some((ball, foot)) = FEET
+            .iter()
+            .find_map(|foot| c.contact.strip_suffix(&format!("_{foot}")).map(|b| (b.to_string(), foot.to_string())))
+        else {
             continue;
         };
         if done.contains(&ball) {

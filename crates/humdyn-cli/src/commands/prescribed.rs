@@ -138,16 +138,21 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     let x1 = planted.qs.last().map_or(0.0, |q| q[0]);
     let duration = motion.duration();
     let figures = json!({
-            "forward_speed_m_per_s": (x1 - x0) / duration,
-            "support_hip_height_min_m": hlo,
-            "support_hip_height_max_m": hhi,
-            "support_hip_height_range_m": hhi - hlo,
-            "peak_vertical_grf_bw": fz.iter().cloned().fold(0.0, f64::max) / weight,
-            "support_foot_max_lift_m": planted.max_support_lift(),
-            "root_residual_force_rms_n": sol.residuals.force_rms,
-            "root_residual_moment_rms_nm": sol.residuals.moment_rms,
-        });
-    let checked = outcome::check(&ts, figures.as_object().unwrap_or(&serde_json::Map::new()), &scenario.checks, Some(motion.cycles));
+        "forward_speed_m_per_s": (x1 - x0) / duration,
+        "support_hip_height_min_m": hlo,
+        "support_hip_height_max_m": hhi,
+        "support_hip_height_range_m": hhi - hlo,
+        "peak_vertical_grf_bw": fz.iter().cloned().fold(0.0, f64::max) / weight,
+        "support_foot_max_lift_m": planted.max_support_lift(),
+        "root_residual_force_rms_n": sol.residuals.force_rms,
+        "root_residual_moment_rms_nm": sol.residuals.moment_rms,
+    });
+    let checked = outcome::check(
+        &ts,
+        figures.as_object().unwrap_or(&serde_json::Map::new()),
+        &scenario.checks,
+        Some(motion.cycles),
+    );
     let summary = json!({
         "scenario": source,
         "description": scenario.description,

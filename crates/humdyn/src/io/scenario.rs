@@ -844,7 +844,9 @@ impl Scenario {
                 b.check(k)?;
                 let name = ball_name(b, k);
                 if m.bodies.iter().any(|x| x.name == name) {
-                    return Err(bad(&format!("environment.ball[{k}].name"), format!("the model has a body `{name}`")).into());
+                    return Err(
+                        bad(&format!("environment.ball[{k}].name"), format!("the model has a body `{name}`")).into()
+                    );
                 }
                 crate::contact::add_ball(&mut m, &name, b.mass, b.radius, Vector3::from(b.position));
             }
@@ -926,7 +928,9 @@ impl Scenario {
         for (k, c) in spec.check.iter().enumerate() {
             const STATS: [&str; 7] = ["min", "max", "mean", "range", "final", "minima_per_cycle", "value"];
             if let Some(d) = c.during.as_deref().filter(|d| !["flight", "contact"].contains(d)) {
-                return Err(bad(&format!("check[{k}].during"), format!("\"{d}\", expected \"flight\" or \"contact\"")).into());
+                return Err(
+                    bad(&format!("check[{k}].during"), format!("\"{d}\", expected \"flight\" or \"contact\"")).into()
+                );
             }
             if !STATS.contains(&c.statistic.as_str()) {
                 return Err(bad(
@@ -1005,7 +1009,12 @@ fn line_of(text: &str, dotted: &str) -> u32 {
             });
             let table = dotted.rsplit_once('.').map_or("", |(s, _)| s);
             let first = dotted.split_once('.').map_or("", |(s, _)| s);
-            header.map(|k| k as u32 + 1).into_iter().chain([table, first].map(|s| line_in(text, s, None, key))).find(|&l| l > 0).unwrap_or(0)
+            header
+                .map(|k| k as u32 + 1)
+                .into_iter()
+                .chain([table, first].map(|s| line_in(text, s, None, key)))
+                .find(|&l| l > 0)
+                .unwrap_or(0)
         }
     }
 }
@@ -1168,9 +1177,8 @@ fn key_frames(
         scale.push(if degrees && !translation { std::f64::consts::PI / 180.0 } else { 1.0 });
     }
     let mut times = times.to_vec();
-    let mut values: Vec<Vec<f64>> = (0..times.len())
-        .map(|f| coordinates.values().zip(&scale).map(|(v, s)| v[f] * s).collect())
-        .collect();
+    let mut values: Vec<Vec<f64>> =
+        (0..times.len()).map(|f| coordinates.values().zip(&scale).map(|(v, s)| v[f] * s).collect()).collect();
     if let Some(p) = period {
         times.push(p);
         if let Some(first) = values.first().cloned() {
@@ -1202,7 +1210,10 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::
     let law = match a.law.as_str() {
         "pd" => {
             unused([("frequency", a.frequency), ("damping_ratio", a.damping_ratio)])?;
-            TrackingLaw::Pd { stiffness: gain("stiffness", a.stiffness, None)?, damping: gain("damping", a.damping, None)? }
+            TrackingLaw::Pd {
+                stiffness: gain("stiffness", a.stiffness, None)?,
+                damping: gain("damping", a.damping, None)?,
+            }
         }
         "computed-torque" => {
             unused([("stiffness", a.stiffness), ("damping", a.damping)])?;
@@ -1218,7 +1229,8 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::
         Some(r) => {
             let (motion, _) = key_frames(model, "actuation.reference", &r.times, r.period, r.degrees, &r.coordinates)?;
             let advance: Vec<(String, f64)> = r.advance.iter().map(|(k, v)| (k.clone(), *v)).collect();
-            Reference::new(model, q0.to_vec(), motion, &advance).map_err(|e| bad("actuation.reference", e.to_string()))?
+            Reference::new(model, q0.to_vec(), motion, &advance)
+                .map_err(|e| bad("actuation.reference", e.to_string()))?
         }
     };
     let max = a.max_torque.unwrap_or(f64::INFINITY);
@@ -1262,14 +1274,8 @@ fn prescribed(model: &Model, m: &MotionSpec) -> Result<crate::motion::Prescribed
             Source::Gait(Box::new(GaitPattern::new(&p).map_err(|e| bad("motion.gait", e.to_string()))?))
         }
         (None, Some(k)) => {
-            let (motion, index) = key_frames(
-                model,
-                "motion.keyframes",
-                &k.times,
-                Some(k.period),
-                k.degrees,
-                &k.coordinates,
-            )?;
+            let (motion, index) =
+                key_frames(model, "motion.keyframes", &k.times, Some(k.period), k.degrees, &k.coordinates)?;
             Source::KeyFrames(motion, index)
         }
         _ => return Err(bad("motion", "give either `gait` or `keyframes`")),
@@ -1384,7 +1390,10 @@ mod tests {
                 "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\n[forces]\nhold_pose = { stiffness = 1.0, damping = 1.0 }\n",
                 "actuation",
             ),
-            ("[environment]\n[[environment.ball]]\nmass = -1.0\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\n", "environment.ball[0].mass"),
+            (
+                "[environment]\n[[environment.ball]]\nmass = -1.0\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\n",
+                "environment.ball[0].mass",
+            ),
             (
                 "[environment]\n[[environment.ball]]\nmass = 0.4\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\nrestitution = 1.5\n",
                 "environment.ball[0].restitution",

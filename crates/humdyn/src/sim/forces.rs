@@ -91,14 +91,15 @@ impl JointForces {
     /// Whether every force acts within a joint or between a body and the
     /// world, its tree neighbours or itself — what the body formulation's
     /// grouped finite differences assume. Not so for a computed-torque
-    /// controller (every joint's torque depends on the whole state), a
-    /// user function (its reach is unknown) or a contact with a moving
-    /// surface (a foot on a ball or a bed).
+    /// controller (every joint's torque depends on the whole state) or a
+    /// contact with a moving surface (a foot on a ball or a bed). A user
+    /// function is taken to be local (each joint's force from its own
+    /// state, as a joint-space controller's); one that is not makes the
+    /// body formulation's Newton iterations fail, not its results wrong.
     pub fn are_local(&self) -> bool {
         let actuation = match &self.actuation {
-            Actuation::None | Actuation::Table(_) => true,
+            Actuation::None | Actuation::Table(_) | Actuation::Function(_) => true,
             Actuation::Tracking(t) => t.is_local(),
-            Actuation::Function(_) => false,
         };
         let contacts = self.contacts.as_ref().is_none_or(|c| {
             let env = c.environment();

@@ -24,13 +24,13 @@ mod reduced;
 mod run;
 mod tracking;
 
-pub use collisions::{Collision, collisions};
 pub use actuation::{Actuation, ActuationFn, TableError, TorqueTable};
+pub use collisions::{Collision, collisions};
 pub use forces::{ForceEvent, JointForces};
 pub use recorder::Recording;
 pub use reduced::ReducedSystem;
-pub use tracking::{Reference, Residuals, Tracking, TrackingError, TrackingLaw};
 pub use run::{
     ContactEvent, Formulation, Handled, Impact, ImpulseAt, IntegratorKind, Outcome, Progress, Settings, SimError,
     Simulated, simulate, simulate_with_stop,
 };
+pub use tracking::{Reference, Residuals, Tracking, TrackingError, TrackingLaw};

@@ -129,7 +129,13 @@ impl Reference {
             rates[k] = *rate;
         }
         let n = q_index.len();
-        Ok(Reference { motion: Some(motion), q_index, advance: rates, q0, work: [vec![0.0; n], vec![0.0; n], vec![0.0; n]] })
+        Ok(Reference {
+            motion: Some(motion),
+            q_index,
+            advance: rates,
+            q0,
+            work: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+        })
     }
 
     /// The reference configuration (nq), joint-coordinate rates and
