@@ -189,7 +189,8 @@ impl<M: MechanicalSystem> OdeSystem for Mechanical<M> {
         self.0.project(t, q, v)
     }
 
-    /// [`MECHANICAL_TYPICAL`] for every coordinate and rate.
+    /// 1e-3 (a millimetre or milliradian, per second for rates) for every
+    /// coordinate and rate.
     fn typical(&self, out: &mut [f64]) {
         out.iter_mut().for_each(|x| *x = MECHANICAL_TYPICAL);
     }
