@@ -190,8 +190,10 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
         );
     }
     // the 3D view and the report beside the results
-    let scene = crate::report::scene::Scene::from_recording(&model, outcome.recording.columns(), &rows, None)
+    let mut scene = crate::report::scene::Scene::from_recording(&model, outcome.recording.columns(), &rows, None)
         .map_err(anyhow::Error::msg)?;
+    // the force arrows' scale: the body's weight, not a ball's or a bed's
+    scene.total_mass = mass;
     write_atomic(&args.output.join("scene.json"), scene.to_json().as_bytes())?;
     let report = super::view::write(&args.output)?;
     eprintln!("report: {}", report.display());
