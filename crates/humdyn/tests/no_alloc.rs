@@ -147,3 +147,46 @@ fn contact_dynamics_do_not_allocate() {
         assert!(a.iter().all(|x| x.is_finite()));
     }
 }
+
+#[test]
+fn tracking_controllers_do_not_allocate() {
+    // the force model with a computed-torque (and a PD) controller following
+    // key frames, with residual actuators and compliant feet
+    use humdyn::contact::{CompliantLaw, Contacts, Environment};
+    use humdyn::human::{HumanOptions, Sex, ThreeDof, human};
+    use humdyn::motion::{KeyFrameMotion, KeyFrames};
+    use humdyn::sim::{JointForces, Reference, Residuals, Tracking, TrackingLaw};
+    let mut o = HumanOptions::new(1.75, 70.0, Sex::Male);
+    o.three_dof = ThreeDof::Euler;
+    let model = human(&o).unwrap();
+    let q = model.pose("standing").unwrap().to_vec();
+    let v: Vec<f64> = (0..model.nv()).map(|k| 0.01 * (k as f64).sin()).collect();
+    let frames = KeyFrames {
+        names: vec!["knee_r".into(), "root_x".into()],
+        times: vec![0.0, 0.5, 1.0],
+        values: vec![vec![0.0, 0.0], vec![0.8, 0.1], vec![0.0, 0.0]],
+        periodic: true,
+    };
+    for law in [
+        TrackingLaw::ComputedTorque { frequency: 6.0, damping_ratio: 1.0 },
+        TrackingLaw::Pd { stiffness: 500.0, damping: 20.0 },
+    ] {
+        let reference =
+            Reference::new(&model, q.clone(), KeyFrameMotion::new(&frames).unwrap(), &[("root_x".into(), 1.0)])
+                .unwrap();
+        let residuals = Residuals { stiffness: [1e3, 1e3], damping: [1e2, 1e2] };
+        let tracking = Tracking::new(&model, reference, law, 300.0).unwrap().with_residuals(&model, residuals).unwrap();
+        let mut env = Environment::new();
+        let ground = env.add_ground(0.0, Vector3::z());
+        env.add_human_feet(&model, ground, CompliantLaw::default()).unwrap();
+        let mut forces = JointForces::new(&model);
+        forces.contacts = Some(Contacts::new(&model, env).unwrap());
+        forces.actuation = tracking.into();
+        forces.engage(&model, &q, &v);
+        let mut tau = vec![0.0; model.nv()];
+        forces.evaluate(&model, 0.3, &q, &v, &mut tau).unwrap();
+        let n = allocations(|| forces.evaluate(&model, 0.4, &q, &v, &mut tau).unwrap());
+        assert_eq!(n, 0, "{law:?}: {n} allocations");
+        assert!(tau.iter().all(|x| x.is_finite()));
+    }
+}
