@@ -1,0 +1,87 @@
+"""Type stubs of humdyn's native module. Shapes: nq configuration
+coordinates, nv velocity coordinates, T samples; units SI (m, rad, kg, N,
+N·m, s). Every array is float64; every returned array is an owned copy."""
+
+from os import PathLike
+from typing import Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = Union[npt.NDArray[np.float64], Sequence[float]]
+Matrix = npt.NDArray[np.float64]
+
+__version__: str
+
+class Model:
+    """A rigid-body model: immutable, shareable across threads, picklable
+    (as its TOML description)."""
+
+    @staticmethod
+    def from_urdf(path: Union[str, PathLike], floating: bool = False) -> "Model":
+        """A URDF file; ``floating`` adds a free root joint."""
+    @staticmethod
+    def from_file(path: Union[str, PathLike]) -> "Model":
+        """A model file by extension: .urdf, .osim or humdyn's .toml."""
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nv(self) -> int: ...
+    @property
+    def nbodies(self) -> int:
+        """Bodies, the world included."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def total_mass(self) -> float:
+        """kg."""
+    @property
+    def q_names(self) -> list[str]:
+        """The nq configuration coordinates' names (``knee_r``, ``root_qw`` ...)."""
+    @property
+    def v_names(self) -> list[str]:
+        """The nv velocity coordinates' names (``root_wx`` ...: free joints' rates in the body frame)."""
+    @property
+    def body_names(self) -> list[str]: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def frame_names(self) -> list[str]: ...
+    def joint(self, name: str) -> dict:
+        """``{name, type, nq, nv, idx_q, idx_v, body}``."""
+    def neutral(self) -> Matrix:
+        """The neutral configuration, shape (nq,)."""
+    def pose(self, name: str) -> Matrix:
+        """A named configuration (``standing``), shape (nq,)."""
+    def rnea(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> Matrix:
+        """Inverse dynamics τ (nv,), N·m or N, from q (nq,), v (nv,), a (nv,)."""
+    def nle(self, q: ArrayLike, v: ArrayLike) -> Matrix:
+        """Bias forces and gravity h(q, v) = RNEA(q, v, 0), shape (nv,)."""
+    def gravity(self, q: ArrayLike) -> Matrix:
+        """Gravity torques g(q), shape (nv,)."""
+    def crba(self, q: ArrayLike) -> Matrix:
+        """The joint-space inertia matrix H(q), shape (nv, nv), symmetric."""
+    def aba(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> Matrix:
+        """Forward dynamics a = H⁻¹(τ − h), shape (nv,)."""
+    def com(self, q: ArrayLike) -> Matrix:
+        """The mass centre, world, m, shape (3,)."""
+    def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:
+        """J."""
+    def potential_energy(self, q: ArrayLike) -> float:
+        """Gravity and joint springs, J."""
+    def jacobian(self, q: ArrayLike, frame: str, reference: str = "local_world_aligned") -> Matrix:
+        """The frame's Jacobian, shape (6, nv), rows angular then linear;
+        reference ``world``, ``local`` or ``local_world_aligned``."""
+    def rnea_batch(self, q: Matrix, v: Matrix, a: Matrix) -> Matrix:
+        """τ for every sample: q (T, nq), v and a (T, nv) → (T, nv); no GIL."""
+    def aba_batch(self, q: Matrix, v: Matrix, tau: Matrix) -> Matrix:
+        """a for every sample: q (T, nq), v and tau (T, nv) → (T, nv); no GIL."""
+    def to_toml(self) -> str:
+        """The model as humdyn's lossless TOML model file."""
+
+def human(height: float, mass: float, sex: str = "male", variants: Optional[Sequence[str]] = None) -> Model:
+    """The 17-segment human body: stature m, mass kg, sex ``male``/``female``,
+    variants ``euler``, ``rigid-spine``, ``revolute-elbows``, ``ellipsoids``."""
+
+def _model_from_toml(text: bytes) -> Model: ...
+def _run_scenario(path: str) -> tuple[list[str], Matrix]: ...

@@ -1,0 +1,679 @@
+//! The `humdyn` Python package's native module (`humdyn._humdyn`): the
+//! model, the algorithms on float64 numpy arrays, their batch forms over
+//! whole trials (computed without the GIL), and scenario runs.
+//!
+//! Every array argument is checked before use: a wrong shape, dtype or
+//! non-finite value raises `ValueError` naming the argument, what was
+//! expected (nq or nv, with their values) and what was found; engine
+//! errors become `ValueError` (bad input) or `OSError` (files) with the
+//! engine's message. Nothing panics across the boundary. Returned arrays
+//! are owned copies.
+
+use humdyn::Model as Engine;
+use humdyn::algorithms as alg;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+use std::path::PathBuf;
+
+/// An engine error as a Python exception.
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A rigid-body model (`humdyn::Model`): immutable, shareable, picklable.
+#[pyclass(module = "humdyn", name = "Model", frozen)]
+struct Model {
+    inner: Engine,
+}
+
+/// The length a vector argument must have: nq or nv.
+#[derive(Clone, Copy)]
+enum Size {
+    Q,
+    V,
+}
+
+impl Model {
+    fn expected(&self, size: Size) -> (usize, &'static str) {
+        match size {
+            Size::Q => (self.inner.nq(), "nq"),
+            Size::V => (self.inner.nv(), "nv"),
+        }
+    }
+
+    /// `x` as a vector of `size` finite float64 values.
+    fn vector(&self, name: &str, x: &Bound<'_, PyAny>, size: Size) -> PyResult<Vec<f64>> {
+        let (n, what) = self.expected(size);
+        let array = float_array(name, x)?;
+        let shape = array.shape().to_vec();
+        if shape != [n] {
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({n},) ({what} = {n}), got {}",
+                shape_text(&shape)
+            )));
+        }
+        let a: PyReadonlyArray1<'_, f64> = array.as_any().extract()?;
+        let v = a.as_array().to_vec();
+        finite(name, &v)?;
+        Ok(v)
+    }
+
+    /// `x` as `T` rows of `size` finite float64 values (row-major).
+    fn matrix(&self, name: &str, x: &Bound<'_, PyAny>, size: Size, rows: Option<usize>) -> PyResult<(usize, Vec<f64>)> {
+        let (n, what) = self.expected(size);
+        let array = float_array(name, x)?;
+        let shape = array.shape().to_vec();
+        let ok = shape.len() == 2 && shape[1] == n && rows.is_none_or(|t| shape[0] == t);
+        if !ok {
+            let t = rows.map_or("T".to_string(), |t| t.to_string());
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({t}, {n}) ({what} = {n}), got {}",
+                shape_text(&shape)
+            )));
+        }
+        let a: PyReadonlyArray2<'_, f64> = array.as_any().extract()?;
+        let v: Vec<f64> = a.as_array().iter().copied().collect();
+        finite(name, &v)?;
+        Ok((shape[0], v))
+    }
+
+    fn check_q(&self, q: &[f64]) -> PyResult<()> {
+        self.inner.check_configuration("q", q, humdyn::model::QUATERNION_TOLERANCE).map_err(value_error)
+    }
+}
+
+/// The float64 numpy array `x` is (or that a list or tuple of numbers
+/// converts to); other arrays' dtypes are refused rather than cast.
+fn float_array<'py>(name: &str, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, numpy::PyUntypedArray>> {
+    let py = x.py();
+    let numpy = py.import("numpy")?;
+    let is_array = x.is_instance(&numpy.getattr("ndarray")?)?;
+    let array = if is_array {
+        x.clone()
+    } else if x.is_instance_of::<pyo3::types::PyList>() || x.is_instance_of::<pyo3::types::PyTuple>() {
+        numpy.call_method1("asarray", (x, "float64")).map_err(|_| {
+            PyValueError::new_err(format!("{name}: expected numbers (a float64 array), got a sequence that is not"))
+        })?
+    } else {
+        let kind = x.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+        return Err(PyValueError::new_err(format!("{name}: expected a float64 numpy array, got {kind}")));
+    };
+    let dtype = array.getattr("dtype")?.str()?.to_string();
+    if dtype != "float64" {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected dtype float64, got {dtype} (convert with numpy.asarray(x, dtype=float))"
+        )));
+    }
+    Ok(array.cast_into::<numpy::PyUntypedArray>()?)
+}
+
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        s => format!("({})", s.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+fn finite(name: &str, x: &[f64]) -> PyResult<()> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(k) => Err(PyValueError::new_err(format!("{name}: entry {k} is {}, expected a finite number", x[k]))),
+        None => Ok(()),
+    }
+}
+
+fn vector_out<'py>(py: Python<'py>, x: &[f64]) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, x)
+}
+
+fn matrix_out<'py>(py: Python<'py>, rows: usize, cols: usize, row_major: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let flat = PyArray1::from_vec(py, row_major);
+    Ok(flat.reshape([rows, cols])?)
+}
+
+/// An nalgebra matrix as a 2-D numpy array (row-major copy).
+fn dmatrix_out<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (r, c) = m.shape();
+    let mut v = Vec::with_capacity(r * c);
+    for i in 0..r {
+        for j in 0..c {
+            v.push(m[(i, j)]);
+        }
+    }
+    matrix_out(py, r, c, v)
+}
+
+#[pymethods]
+impl Model {
+    /// Loads a URDF file (`floating=True` adds a free root joint).
+    #[staticmethod]
+    #[pyo3(signature = (path, floating = false))]
+    fn from_urdf(path: PathBuf, floating: bool) -> PyResult<Model> {
+        load(&path, floating)
+    }
+
+    /// Loads a model file by its extension: `.urdf`, `.osim` or humdyn's
+    /// `.toml`.
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Model> {
+        load(&path, false)
+    }
+
+    /// Configuration size.
+    #[getter]
+    fn nq(&self) -> usize {
+        self.inner.nq()
+    }
+
+    /// Velocity size.
+    #[getter]
+    fn nv(&self) -> usize {
+        self.inner.nv()
+    }
+
+    /// Number of bodies, the world included.
+    #[getter]
+    fn nbodies(&self) -> usize {
+        self.inner.nbodies()
+    }
+
+    /// The model's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name().to_string()
+    }
+
+    /// Total mass, kg.
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.inner.total_mass()
+    }
+
+    /// Names of the configuration coordinates (nq).
+    #[getter]
+    fn q_names(&self) -> Vec<String> {
+        self.inner.q_names()
+    }
+
+    /// Names of the velocity coordinates (nv).
+    #[getter]
+    fn v_names(&self) -> Vec<String> {
+        self.inner.v_names()
+    }
+
+    /// Names of the bodies, the world first.
+    #[getter]
+    fn body_names(&self) -> Vec<String> {
+        self.inner.body_names().to_vec()
+    }
+
+    /// Names of the joints of bodies 1.. (one per body).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        (1..self.inner.nbodies()).map(|b| self.inner.joint(b).name().to_string()).collect()
+    }
+
+    /// Names of the frames (sites).
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.inner.frames().iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// A joint's type, degrees of freedom and indices: a dict with `name`,
+    /// `type`, `nq`, `nv`, `idx_q`, `idx_v`, `body`.
+    fn joint<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let b = self.inner.joint_index(name).ok_or_else(|| {
+            PyValueError::new_err(format!("no joint `{name}` (joints: {})", self.joint_names().join(", ")))
+        })?;
+        let j = self.inner.joint(b);
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("name", j.name())?;
+        d.set_item("type", j.kind().type_name())?;
+        d.set_item("nq", j.kind().nq())?;
+        d.set_item("nv", j.kind().nv())?;
+        d.set_item("idx_q", self.inner.idx_q(b))?;
+        d.set_item("idx_v", self.inner.idx_v(b))?;
+        d.set_item("body", self.inner.body_names()[b].clone())?;
+        Ok(d)
+    }
+
+    /// The neutral configuration (nq).
+    fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_out(py, self.inner.neutral().as_slice())
+    }
+
+    /// A named pose of the model (`standing` for the human body), nq.
+    fn pose<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.inner.pose(name).map(|q| vector_out(py, q)).ok_or_else(|| {
+            let known: Vec<&str> = self.inner.spec().poses.iter().map(|p| p.name.as_str()).collect();
+            PyValueError::new_err(format!("no pose `{name}` (poses: {})", known.join(", ")))
+        })
+    }
+
+    /// Inverse dynamics `τ = RNEA(q, v, a)` (nv), N·m or N.
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, v, a) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("a", a, Size::V)?);
+        self.check_q(&q)?;
+        let mut d = self.inner.data();
+        let tau = alg::rnea(&self.inner, &mut d, &q, &v, &a).map_err(value_error)?;
+        Ok(vector_out(py, tau.as_slice()))
+    }
+
+    /// Bias forces and gravity `h(q, v) = RNEA(q, v, 0)` (nv).
+    fn nle<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, v) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?);
+        self.check_q(&q)?;
+        let mut d = self.inner.data();
+        let h = alg::nle(&self.inner, &mut d, &q, &v).map_err(value_error)?;
+        Ok(vector_out(py, h.as_slice()))
+    }
+
+    /// Gravity torques `g(q)` (nv).
+    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.vector("q", q, Size::Q)?;
+        self.check_q(&q)?;
+        let mut d = self.inner.data();
+        let g = alg::gravity_torques(&self.inner, &mut d, &q).map_err(value_error)?;
+        Ok(vector_out(py, g.as_slice()))
+    }
+
+    /// The joint-space inertia matrix `H(q)` (nv × nv), symmetric.
+    fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.vector("q", q, Size::Q)?;
+        self.check_q(&q)?;
+        let mut d = self.inner.data();
+        let h = alg::crba(&self.inner, &mut d, &q).map_err(value_error)?;
+        dmatrix_out(py, h)
+    }
+
+    /// Forward dynamics `a = ABA(q, v, τ)` (nv).
+    fn aba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, v, t) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("tau", tau, Size::V)?);
+        self.check_q(&q)?;
+        let mut d = self.inner.data();
+        let a = alg::aba(&self.inner, &mut d, &q, &v, &t).map_err(value_error)?;
+        Ok(vector_out(py, a.as_slice()))
+    }
+
+    /// The whole body's mass centre at `q`, world, m (3,).
+    fn com<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.vector("q", q, Size::Q)?;
+        self.check_q(&q)?;
+        let mut d = self.inner.data();
+        let c = alg::center_of_mass(&self.inner, &mut d, &q).map_err(value_error)?;
+        Ok(vector_out(py, c.as_slice()))
+    }
+
+    /// Kinetic energy at `(q, v)`, J.
+    fn kinetic_energy(&self, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let (q, v) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?);
+        self.check_q(&q)?;
+        alg::kinetic_energy(&self.inner, &mut self.inner.data(), &q, &v).map_err(value_error)
+    }
+
+    /// Potential energy at `q` (gravity and joint springs), J.
+    fn potential_energy(&self, q: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let q = self.vector("q", q, Size::Q)?;
+        self.check_q(&q)?;
+        alg::potential_energy(&self.inner, &mut self.inner.data(), &q).map_err(value_error)
+    }
+
+    /// The 6 × nv Jacobian of frame `frame` (a site's name) at `q`, rows
+    /// angular then linear, in `reference`: `world`, `local` (the frame's
+    /// axes at its origin) or `local_world_aligned`.
+    #[pyo3(signature = (q, frame, reference = "local_world_aligned"))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.vector("q", q, Size::Q)?;
+        self.check_q(&q)?;
+        let reference = match reference {
+            "world" => alg::Reference::World,
+            "local" => alg::Reference::Local,
+            "local_world_aligned" => alg::Reference::LocalWorldAligned,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "reference: expected \"world\", \"local\" or \"local_world_aligned\", got \"{other}\""
+                )));
+            }
+        };
+        let f = self
+            .inner
+            .frame_index(frame)
+            .ok_or_else(|| PyValueError::new_err(format!("frame: no frame `{frame}` in the model")))?;
+        let mut d = self.inner.data();
+        let j = alg::frame_jacobian(&self.inner, &mut d, &q, f, reference).map_err(value_error)?;
+        let (r, c) = j.shape();
+        let mut v = Vec::with_capacity(r * c);
+        for i in 0..r {
+            for k in 0..c {
+                v.push(j[(i, k)]);
+            }
+        }
+        matrix_out(py, r, c, v)
+    }
+
+    /// Inverse dynamics of every sample of a trial: `q` (T × nq), `v` and
+    /// `a` (T × nv) give `τ` (T × nv), computed in Rust without the GIL.
+    fn rnea_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (t, q) = self.matrix("q", q, Size::Q, None)?;
+        let (_, v) = self.matrix("v", v, Size::V, Some(t))?;
+        let (_, a) = self.matrix("a", a, Size::V, Some(t))?;
+        let (nq, nv) = (self.inner.nq(), self.inner.nv());
+        for r in 0..t {
+            self.check_q(&q[r * nq..(r + 1) * nq]).map_err(|e| PyValueError::new_err(format!("row {r}: {e}")))?;
+        }
+        let model = &self.inner;
+        let out = py.detach(|| -> Result<Vec<f64>, humdyn::Error> {
+            let mut d = model.data();
+            let mut out = vec![0.0; t * nv];
+            for r in 0..t {
+                let tau = alg::rnea(
+                    model,
+                    &mut d,
+                    &q[r * nq..(r + 1) * nq],
+                    &v[r * nv..(r + 1) * nv],
+                    &a[r * nv..(r + 1) * nv],
+                )?;
+                out[r * nv..(r + 1) * nv].copy_from_slice(tau.as_slice());
+            }
+            Ok(out)
+        });
+        matrix_out(py, t, nv, out.map_err(value_error)?)
+    }
+
+    /// Forward dynamics of every sample: `q` (T × nq), `v`, `tau`
+    /// (T × nv) give `a` (T × nv), without the GIL.
+    fn aba_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (t, q) = self.matrix("q", q, Size::Q, None)?;
+        let (_, v) = self.matrix("v", v, Size::V, Some(t))?;
+        let (_, tau) = self.matrix("tau", tau, Size::V, Some(t))?;
+        let (nq, nv) = (self.inner.nq(), self.inner.nv());
+        for r in 0..t {
+            self.check_q(&q[r * nq..(r + 1) * nq]).map_err(|e| PyValueError::new_err(format!("row {r}: {e}")))?;
+        }
+        let model = &self.inner;
+        let out = py.detach(|| -> Result<Vec<f64>, humdyn::Error> {
+            let mut d = model.data();
+            let mut out = vec![0.0; t * nv];
+            for r in 0..t {
+                let acc = alg::aba(
+                    model,
+                    &mut d,
+                    &q[r * nq..(r + 1) * nq],
+                    &v[r * nv..(r + 1) * nv],
+                    &tau[r * nv..(r + 1) * nv],
+                )?;
+                out[r * nv..(r + 1) * nv].copy_from_slice(acc.as_slice());
+            }
+            Ok(out)
+        });
+        matrix_out(py, t, nv, out.map_err(value_error)?)
+    }
+
+    /// Converts humdyn states to Pinocchio's layout: `(q, v, a, tau)` with
+    /// `None` for what is not given (q is needed for the free joints'
+    /// frames). Pinocchio stores quaternions `(x, y, z, w)` and a free
+    /// joint's velocity as `(v, ω)` in its local frame.
+    #[pyo3(signature = (q, v = None, a = None, tau = None))]
+    fn to_pinocchio<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: Option<&Bound<'py, PyAny>>,
+        a: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Converted<'py>> {
+        self.convert(py, humdyn::model::Layout::Pinocchio, true, q, v, a, tau)
+    }
+
+    /// Converts states in Pinocchio's layout to humdyn's (see
+    /// `to_pinocchio`).
+    #[pyo3(signature = (q, v = None, a = None, tau = None))]
+    fn from_pinocchio<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: Option<&Bound<'py, PyAny>>,
+        a: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Converted<'py>> {
+        self.convert(py, humdyn::model::Layout::Pinocchio, false, q, v, a, tau)
+    }
+
+    /// Converts humdyn states to MuJoCo's layout (`qpos`, `qvel`, `qacc`,
+    /// `qfrc`): quaternions `(w, x, y, z)`, a free joint's linear velocity in
+    /// the world frame and its angular velocity in the body frame.
+    #[pyo3(signature = (q, v = None, a = None, tau = None))]
+    fn to_mujoco<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: Option<&Bound<'py, PyAny>>,
+        a: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Converted<'py>> {
+        self.convert(py, humdyn::model::Layout::Mujoco, true, q, v, a, tau)
+    }
+
+    /// Converts states in MuJoCo's layout to humdyn's (see `to_mujoco`).
+    #[pyo3(signature = (q, v = None, a = None, tau = None))]
+    fn from_mujoco<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: Option<&Bound<'py, PyAny>>,
+        a: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Converted<'py>> {
+        self.convert(py, humdyn::model::Layout::Mujoco, false, q, v, a, tau)
+    }
+
+    /// The model description as humdyn's TOML model file (lossless).
+    fn to_toml(&self) -> PyResult<String> {
+        humdyn::io::model_file::spec_to_string(self.inner.spec()).map_err(value_error)
+    }
+
+    /// Pickling: the model crosses the wire as its TOML description.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let py = slf.py();
+        let text = slf.get().to_toml()?;
+        let ctor = py.import("humdyn._humdyn")?.getattr("_model_from_toml")?;
+        Ok((ctor, (PyBytes::new(py, text.as_bytes()),)))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model('{}', nq={}, nv={}, bodies={}, mass={:.3} kg)",
+            self.inner.name(),
+            self.inner.nq(),
+            self.inner.nv(),
+            self.inner.nbodies() - 1,
+            self.inner.total_mass()
+        )
+    }
+}
+
+/// Converted states: `(q, v, a, tau)`, `None` where not given.
+type Converted<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Option<Bound<'py, PyArray1<f64>>>,
+    Option<Bound<'py, PyArray1<f64>>>,
+    Option<Bound<'py, PyArray1<f64>>>,
+);
+
+impl Model {
+    /// The states in (`to`) or out of `layout`.
+    #[allow(clippy::too_many_arguments)]
+    fn convert<'py>(
+        &self,
+        py: Python<'py>,
+        layout: humdyn::model::Layout,
+        to: bool,
+        q: &Bound<'py, PyAny>,
+        v: Option<&Bound<'py, PyAny>>,
+        a: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Converted<'py>> {
+        use humdyn::model::Quantity;
+        let m = &self.inner;
+        // q in the layout's own size (an unbounded revolute joint is two numbers in Pinocchio)
+        let q_in = if to {
+            let q = self.vector("q", q, Size::Q)?;
+            self.check_q(&q)?;
+            q
+        } else {
+            let n = m.layout_nq(layout);
+            let x = float_array("q", q)?;
+            let shape = x.shape().to_vec();
+            if shape != [n] {
+                return Err(PyValueError::new_err(format!(
+                    "q: expected shape ({n},) (the layout's nq = {n}), got {}",
+                    shape_text(&shape)
+                )));
+            }
+            let r: PyReadonlyArray1<'_, f64> = x.as_any().extract()?;
+            r.as_array().to_vec()
+        };
+        let (q_native, q_out) = if to {
+            let out = m.q_to_layout(layout, &q_in).map_err(value_error)?;
+            (q_in, out.as_slice().to_vec())
+        } else {
+            let native = m.q_from_layout(layout, &q_in).map_err(value_error)?.as_slice().to_vec();
+            (native.clone(), native)
+        };
+        let v_native: Option<Vec<f64>> = match v {
+            Some(v) => {
+                let x = self.vector("v", v, Size::V)?;
+                Some(if to {
+                    x
+                } else {
+                    m.vector_from_layout(layout, Quantity::Velocity, &q_native, None, &x)
+                        .map_err(value_error)?
+                        .as_slice()
+                        .to_vec()
+                })
+            }
+            None => None,
+        };
+        let one = |name: &str, x: Option<&Bound<'py, PyAny>>, quantity: Quantity| -> PyResult<Option<Vec<f64>>> {
+            let Some(x) = x else { return Ok(None) };
+            let x = self.vector(name, x, Size::V)?;
+            if quantity == Quantity::Acceleration && layout == humdyn::model::Layout::Mujoco && v_native.is_none() {
+                return Err(PyValueError::new_err("a: MuJoCo's free-joint accelerations need v as well"));
+            }
+            let vn = v_native.as_deref();
+            let out = if to {
+                m.vector_to_layout(layout, quantity, &q_native, vn, &x)
+            } else {
+                m.vector_from_layout(layout, quantity, &q_native, vn, &x)
+            };
+            Ok(Some(out.map_err(value_error)?.as_slice().to_vec()))
+        };
+        let a_out = one("a", a, Quantity::Acceleration)?;
+        let tau_out = one("tau", tau, Quantity::Force)?;
+        let v_out = match (&v_native, to) {
+            (Some(vn), true) => Some(
+                m.vector_to_layout(layout, Quantity::Velocity, &q_native, None, vn).map_err(value_error)?.as_slice().to_vec(),
+            ),
+            (Some(vn), false) => Some(vn.clone()),
+            (None, _) => None,
+        };
+        let arr = |x: Option<Vec<f64>>| x.map(|x| PyArray1::from_vec(py, x));
+        Ok((PyArray1::from_vec(py, q_out), arr(v_out), arr(a_out), arr(tau_out)))
+    }
+}
+
+fn load(path: &std::path::Path, floating: bool) -> PyResult<Model> {
+    if !path.is_file() {
+        return Err(PyOSError::new_err(format!("{}: no such file", path.display())));
+    }
+    humdyn::io::load::load_model(path, floating).map(|l| Model { inner: l.model }).map_err(value_error)
+}
+
+/// The model of a TOML description (the unpickler).
+#[pyfunction]
+fn _model_from_toml(text: &[u8]) -> PyResult<Model> {
+    let text = std::str::from_utf8(text).map_err(value_error)?;
+    humdyn::io::model_file::model_from_str(text).map(|inner| Model { inner }).map_err(value_error)
+}
+
+/// The 17-segment human body from a stature (m), a mass (kg) and a sex
+/// (`male` or `female`), with optional variants (`euler`, `rigid-spine`,
+/// `revolute-elbows`, `ellipsoids`).
+#[pyfunction]
+#[pyo3(signature = (height, mass, sex = "male", variants = None))]
+fn human(height: f64, mass: f64, sex: &str, variants: Option<Vec<String>>) -> PyResult<Model> {
+    let sex = humdyn::human::Sex::from_name(sex)
+        .ok_or_else(|| PyValueError::new_err(format!("sex: expected \"male\" or \"female\", got \"{sex}\"")))?;
+    let mut o = humdyn::human::HumanOptions::new(height, mass, sex);
+    for v in variants.unwrap_or_default() {
+        o.apply_variant(&v).map_err(|e| PyValueError::new_err(format!("variants: {e}")))?;
+    }
+    humdyn::human::human(&o).map(|inner| Model { inner }).map_err(value_error)
+}
+
+/// Runs a scenario file; returns `(columns, samples)`: the column names
+/// and a T × len(columns) array (the `humdyn run` time series).
+#[pyfunction]
+fn _run_scenario<'py>(py: Python<'py>, path: PathBuf) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    if !path.is_file() {
+        return Err(PyOSError::new_err(format!("{}: no such file", path.display())));
+    }
+    let scenario = humdyn::io::scenario::Scenario::from_file(&path).map_err(value_error)?;
+    if scenario.motion.is_some() {
+        return Err(PyValueError::new_err(format!(
+            "{}: a prescribed motion ([motion]) runs through `humdyn run`; run_scenario simulates forward scenarios",
+            path.display()
+        )));
+    }
+    let out = py.detach(move || {
+        let humdyn::io::scenario::Scenario { model, q0, v0, forces, settings, .. } = scenario;
+        humdyn::sim::simulate(&model, forces, &settings, &q0, &v0, &mut |_| {})
+    });
+    let out = out.map_err(value_error)?;
+    let columns = out.recording.columns().to_vec();
+    let rows = out.recording.len();
+    let values: Vec<f64> = out.recording.rows().flat_map(|r| r.iter().copied()).collect();
+    Ok((columns.clone(), matrix_out(py, rows, columns.len(), values)?))
+}
+
+/// The native module.
+#[pymodule]
+fn _humdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Model>()?;
+    m.add_function(wrap_pyfunction!(human, m)?)?;
+    m.add_function(wrap_pyfunction!(_model_from_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(_run_scenario, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

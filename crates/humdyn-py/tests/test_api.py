@@ -1,0 +1,161 @@
+"""The humdyn Python package against the Rust engine's own identities and
+against Pinocchio on the shipped models."""
+
+import pathlib
+import pickle
+
+import numpy as np
+import pytest
+
+import humdyn
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+MODELS = REPO / "models"
+
+
+@pytest.fixture(scope="module")
+def body():
+    return humdyn.human(1.75, 70.0, "male")
+
+
+def random_state(model, rng, scale=0.3):
+    """A configuration near the neutral one (quaternions normalised) and
+    random rates and accelerations."""
+    q = model.neutral()
+    names = model.q_names
+    for k, n in enumerate(names):
+        if not n.endswith(("_qw", "_qx", "_qy", "_qz")):
+            q[k] += scale * rng.standard_normal()
+    for k, n in enumerate(names):
+        if n.endswith("_qw"):
+            quat = q[k : k + 4] + 0.2 * rng.standard_normal(4)
+            q[k : k + 4] = quat / np.linalg.norm(quat)
+    return q, rng.standard_normal(model.nv), rng.standard_normal(model.nv)
+
+
+def test_a_model_tells_its_sizes_and_names(body):
+    assert (body.nq, body.nv, body.nbodies) == (68, 55, 18)
+    assert len(body.q_names) == body.nq and len(body.v_names) == body.nv
+    assert body.joint("knee_r")["nv"] == 1
+    assert abs(body.total_mass - 70.0) < 1e-9
+    with pytest.raises(ValueError, match="no joint `knee`"):
+        body.joint("knee")
+
+
+def test_inverse_and_forward_dynamics_agree_with_the_mass_matrix(body):
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        q, v, a = random_state(body, rng)
+        tau = body.rnea(q, v, a)
+        h = body.crba(q)
+        assert h.shape == (body.nv, body.nv) and np.allclose(h, h.T, atol=1e-12)
+        np.testing.assert_allclose(tau, h @ a + body.nle(q, v), atol=1e-9)
+        np.testing.assert_allclose(body.aba(q, v, tau), a, atol=1e-8)
+        np.testing.assert_allclose(body.gravity(q), body.nle(q, np.zeros(body.nv)), atol=1e-12)
+        assert body.kinetic_energy(q, v) == pytest.approx(0.5 * v @ h @ v, rel=1e-10)
+
+
+def test_batch_forms_equal_the_calls_one_by_one(body):
+    rng = np.random.default_rng(3)
+    states = [random_state(body, rng) for _ in range(20)]
+    q, v, a = (np.array([s[k] for s in states]) for k in range(3))
+    tau = body.rnea_batch(q, v, a)
+    assert tau.shape == (20, body.nv)
+    for k in range(20):
+        assert np.array_equal(tau[k], body.rnea(q[k], v[k], a[k]))
+    acc = body.aba_batch(q, v, tau)
+    for k in range(20):
+        assert np.array_equal(acc[k], body.aba(q[k], v[k], tau[k]))
+
+
+def test_wrong_shapes_dtypes_and_values_name_the_argument(body):
+    q, v = body.pose("standing"), np.zeros(body.nv)
+    cases = [
+        (lambda: body.rnea(q[:-1], v, v), r"q: expected shape \(68,\) \(nq = 68\), got \(67,\)"),
+        (lambda: body.rnea(q, np.zeros(body.nq), v), r"v: expected shape \(55,\) \(nv = 55\), got \(68,\)"),
+        (lambda: body.rnea(q, v, v.astype(np.float32)), "a: expected dtype float64, got float32"),
+        (lambda: body.rnea(q, v, np.arange(body.nv)), "a: expected dtype float64, got int64"),
+        (lambda: body.nle(q, np.full(body.nv, np.nan)), "v: entry 0 is NaN"),
+        (lambda: body.crba(q.reshape(1, -1)), r"q: expected shape \(68,\).*got \(1, 68\)"),
+        (lambda: body.rnea("q", v, v), "q: expected a float64 numpy array, got str"),
+        (lambda: body.rnea_batch(np.tile(q, (3, 1)), np.zeros((2, body.nv)), np.zeros((3, body.nv))), r"v: expected shape \(3, 55\)"),
+        (lambda: body.jacobian(q, "nose"), "frame: no frame `nose`"),
+        (lambda: body.jacobian(q, "heel_r", "global"), "reference: expected"),
+        (lambda: body.pose("sitting"), "no pose `sitting`"),
+        (lambda: humdyn.human(9.0, 70.0), "height"),
+        (lambda: humdyn.human(1.7, 70.0, "x"), "sex"),
+    ]
+    for call, message in cases:
+        with pytest.raises(ValueError, match=message):
+            call()
+    bad = q.copy()
+    bad[3:7] = [2.0, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match="quaternion"):
+        body.rnea(bad, v, v)
+    with pytest.raises(OSError, match="no such file"):
+        humdyn.Model.from_file("no/such/model.urdf")
+    # lists of numbers are taken as float64 arrays
+    assert np.array_equal(body.gravity(list(q)), body.gravity(q))
+
+
+def test_models_survive_pickling(body):
+    again = pickle.loads(pickle.dumps(body))
+    q, v, a = random_state(body, np.random.default_rng(1))
+    assert again.nq == body.nq and again.q_names == body.q_names
+    assert np.array_equal(again.rnea(q, v, a), body.rnea(q, v, a))
+
+
+def test_returned_arrays_are_owned_copies(body):
+    q = body.pose("standing")
+    q[0] = 5.0
+    assert body.pose("standing")[0] != 5.0
+
+
+@pytest.mark.parametrize("name", ["simple_humanoid.urdf", "romeo_small.urdf"])
+def test_dynamics_agree_with_pinocchio(name):
+    pin = pytest.importorskip("pinocchio")
+    path = MODELS / name
+    model = humdyn.Model.from_urdf(path, floating=True)
+    pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    pd = pm.createData()
+    # the layouts' free joint (quaternion order, velocity frames) by the
+    # converters; the revolute joints matched by name (the two libraries
+    # order a tree's branches differently)
+    names = model.v_names
+    order = [names.index(pm.names[j]) for j in range(2, pm.njoints)]
+    to_pin = lambda x, n0: np.concatenate([x[:n0], x[n0:][np.array(order) - 6]])
+    rng = np.random.default_rng(11)
+    worst = {"rnea": 0.0, "crba": 0.0, "aba": 0.0}
+    for _ in range(5):
+        q, v, a = random_state(model, rng)
+        pq, pv, pa, _ = model.to_pinocchio(q, v, a)
+        pq, pv, pa = to_pin(pq, 7), to_pin(pv, 6), to_pin(pa, 6)
+        tau = model.rnea(q, v, a)
+        ptau = to_pin(model.to_pinocchio(q, v, None, tau)[3], 6)
+        worst["rnea"] = max(worst["rnea"], np.abs(pin.rnea(pm, pd, pq, pv, pa) - ptau).max())
+        np.testing.assert_allclose(pin.aba(pm, pd, pq, pv, ptau), pa, atol=1e-8)
+        worst["aba"] = max(worst["aba"], np.abs(pin.aba(pm, pd, pq, pv, ptau) - pa).max())
+        # the mass matrices, as quadratic forms of the same velocity
+        hp = pin.crba(pm, pd, pq)
+        hp = np.triu(hp) + np.triu(hp, 1).T
+        worst["crba"] = max(worst["crba"], abs(pv @ hp @ pv - v @ model.crba(q) @ v))
+        # and back: the layout converters are inverse to each other
+        bq, bv, ba, _ = model.from_pinocchio(*model.to_pinocchio(q, v, a)[:3])
+        np.testing.assert_allclose(bq, q, atol=1e-14)
+        np.testing.assert_allclose(bv, v, atol=1e-13)
+        np.testing.assert_allclose(ba, a, atol=1e-12)
+    print(f"{name}: within {worst} of Pinocchio")
+    assert worst["rnea"] < 1e-8 and worst["crba"] < 1e-9 and worst["aba"] < 1e-8
+
+
+def test_a_scenario_runs_and_its_columns_are_named():
+    results = humdyn.run_scenario(REPO / "scenarios" / "somersault-flight.toml")
+    assert len(results) == 161
+    z = results["com_z"]
+    t = results["time"]
+    # the mass centre's ballistic height (the expected outcome of the file)
+    v0 = (z[1] - z[0]) / (t[1] - t[0])
+    assert z.max() > z[0] + 0.5
+    with pytest.raises(KeyError, match="no column"):
+        results["nope"]
+    assert np.isfinite(v0)
