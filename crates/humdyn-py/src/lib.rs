@@ -26,6 +26,21 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
 #[pyclass(module = "humdyn", name = "Model", frozen)]
 struct Model {
     inner: Engine,
+    /// The work space of the single calls (the batch forms make their own).
+    data: std::sync::Mutex<humdyn::Data>,
+}
+
+impl Model {
+    fn new(inner: Engine) -> Self {
+        let data = std::sync::Mutex::new(inner.data());
+        Model { inner, data }
+    }
+
+    /// The work space, locked (a poisoned lock is taken over: every
+    /// algorithm rewrites what it reads).
+    fn work(&self) -> std::sync::MutexGuard<'_, humdyn::Data> {
+        self.data.lock().unwrap_or_else(|e| e.into_inner())
+    }
 }
 
 /// The length a vector argument must have: nq or nv.
@@ -46,6 +61,17 @@ impl Model {
     /// `x` as a vector of `size` finite float64 values.
     fn vector(&self, name: &str, x: &Bound<'_, PyAny>, size: Size) -> PyResult<Vec<f64>> {
         let (n, what) = self.expected(size);
+        // the common case first: a float64 vector of the right length
+        if let Ok(a) = x.extract::<PyReadonlyArray1<'_, f64>>() {
+            if a.len() == n {
+                let v = match a.as_slice() {
+                    Ok(s) => s.to_vec(),
+                    Err(_) => a.as_array().to_vec(),
+                };
+                finite(name, &v)?;
+                return Ok(v);
+            }
+        }
         let array = float_array(name, x)?;
         let shape = array.shape().to_vec();
         if shape != [n] {
@@ -74,7 +100,10 @@ impl Model {
             )));
         }
         let a: PyReadonlyArray2<'_, f64> = array.as_any().extract()?;
-        let v: Vec<f64> = a.as_array().iter().copied().collect();
+        let v: Vec<f64> = match a.as_slice() {
+            Ok(s) => s.to_vec(),
+            Err(_) => a.as_array().iter().copied().collect(),
+        };
         finite(name, &v)?;
         Ok((shape[0], v))
     }
@@ -261,7 +290,7 @@ impl Model {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v, a) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("a", a, Size::V)?);
         self.check_q(&q)?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let tau = alg::rnea(&self.inner, &mut d, &q, &v, &a).map_err(value_error)?;
         Ok(vector_out(py, tau.as_slice()))
     }
@@ -270,7 +299,7 @@ impl Model {
     fn nle<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?);
         self.check_q(&q)?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let h = alg::nle(&self.inner, &mut d, &q, &v).map_err(value_error)?;
         Ok(vector_out(py, h.as_slice()))
     }
@@ -279,7 +308,7 @@ impl Model {
     fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.vector("q", q, Size::Q)?;
         self.check_q(&q)?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let g = alg::gravity_torques(&self.inner, &mut d, &q).map_err(value_error)?;
         Ok(vector_out(py, g.as_slice()))
     }
@@ -288,7 +317,7 @@ impl Model {
     fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.vector("q", q, Size::Q)?;
         self.check_q(&q)?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let h = alg::crba(&self.inner, &mut d, &q).map_err(value_error)?;
         dmatrix_out(py, h)
     }
@@ -303,7 +332,7 @@ impl Model {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v, t) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("tau", tau, Size::V)?);
         self.check_q(&q)?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let a = alg::aba(&self.inner, &mut d, &q, &v, &t).map_err(value_error)?;
         Ok(vector_out(py, a.as_slice()))
     }
@@ -312,7 +341,7 @@ impl Model {
     fn com<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.vector("q", q, Size::Q)?;
         self.check_q(&q)?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let c = alg::center_of_mass(&self.inner, &mut d, &q).map_err(value_error)?;
         Ok(vector_out(py, c.as_slice()))
     }
@@ -321,14 +350,14 @@ impl Model {
     fn kinetic_energy(&self, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<f64> {
         let (q, v) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?);
         self.check_q(&q)?;
-        alg::kinetic_energy(&self.inner, &mut self.inner.data(), &q, &v).map_err(value_error)
+        alg::kinetic_energy(&self.inner, &mut self.work(), &q, &v).map_err(value_error)
     }
 
     /// Potential energy at `q` (gravity and joint springs), J.
     fn potential_energy(&self, q: &Bound<'_, PyAny>) -> PyResult<f64> {
         let q = self.vector("q", q, Size::Q)?;
         self.check_q(&q)?;
-        alg::potential_energy(&self.inner, &mut self.inner.data(), &q).map_err(value_error)
+        alg::potential_energy(&self.inner, &mut self.work(), &q).map_err(value_error)
     }
 
     /// The 6 × nv Jacobian of frame `frame` (a site's name) at `q`, rows
@@ -358,7 +387,7 @@ impl Model {
             .inner
             .frame_index(frame)
             .ok_or_else(|| PyValueError::new_err(format!("frame: no frame `{frame}` in the model")))?;
-        let mut d = self.inner.data();
+        let mut d = self.work();
         let j = alg::frame_jacobian(&self.inner, &mut d, &q, f, reference).map_err(value_error)?;
         let (r, c) = j.shape();
         let mut v = Vec::with_capacity(r * c);
@@ -617,14 +646,14 @@ fn load(path: &std::path::Path, floating: bool) -> PyResult<Model> {
     if !path.is_file() {
         return Err(PyOSError::new_err(format!("{}: no such file", path.display())));
     }
-    humdyn::io::load::load_model(path, floating).map(|l| Model { inner: l.model }).map_err(value_error)
+    humdyn::io::load::load_model(path, floating).map(|l| Model::new(l.model)).map_err(value_error)
 }
 
 /// The model of a TOML description (the unpickler).
 #[pyfunction]
 fn _model_from_toml(text: &[u8]) -> PyResult<Model> {
     let text = std::str::from_utf8(text).map_err(value_error)?;
-    humdyn::io::model_file::model_from_str(text).map(|inner| Model { inner }).map_err(value_error)
+    humdyn::io::model_file::model_from_str(text).map(Model::new).map_err(value_error)
 }
 
 /// The 17-segment human body from a stature (m), a mass (kg) and a sex
@@ -639,7 +668,7 @@ fn human(height: f64, mass: f64, sex: &str, variants: Option<Vec<String>>) -> Py
     for v in variants.unwrap_or_default() {
         o.apply_variant(&v).map_err(|e| PyValueError::new_err(format!("variants: {e}")))?;
     }
-    humdyn::human::human(&o).map(|inner| Model { inner }).map_err(value_error)
+    humdyn::human::human(&o).map(Model::new).map_err(value_error)
 }
 
 /// Runs a scenario file; returns `(columns, samples)`: the column names
