@@ -62,15 +62,15 @@ impl Model {
     fn vector(&self, name: &str, x: &Bound<'_, PyAny>, size: Size) -> PyResult<Vec<f64>> {
         let (n, what) = self.expected(size);
         // the common case first: a float64 vector of the right length
-        if let Ok(a) = x.extract::<PyReadonlyArray1<'_, f64>>() {
-            if a.len() == n {
-                let v = match a.as_slice() {
-                    Ok(s) => s.to_vec(),
-                    Err(_) => a.as_array().to_vec(),
-                };
-                finite(name, &v)?;
-                return Ok(v);
-            }
+        if let Ok(a) = x.extract::<PyReadonlyArray1<'_, f64>>()
+            && a.len() == n
+        {
+            let v = match a.as_slice() {
+                Ok(s) => s.to_vec(),
+                Err(_) => a.as_array().to_vec(),
+            };
+            finite(name, &v)?;
+            return Ok(v);
         }
         let array = float_array(name, x)?;
         let shape = array.shape().to_vec();
@@ -156,9 +156,14 @@ fn vector_out<'py>(py: Python<'py>, x: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, x)
 }
 
-fn matrix_out<'py>(py: Python<'py>, rows: usize, cols: usize, row_major: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn matrix_out<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    row_major: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat = PyArray1::from_vec(py, row_major);
-    Ok(flat.reshape([rows, cols])?)
+    flat.reshape([rows, cols])
 }
 
 /// An nalgebra matrix as a 2-D numpy array (row-major copy).
@@ -173,6 +178,9 @@ fn dmatrix_out<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> PyResult<Bou
     matrix_out(py, r, c, v)
 }
 
+// `from_pinocchio` and `from_mujoco` convert states of this model: they
+// need `self` (its joints), unlike constructors
+#[allow(clippy::wrong_self_convention)]
 #[pymethods]
 impl Model {
     /// Loads a URDF file (`floating=True` adds a free root joint).
@@ -296,7 +304,12 @@ impl Model {
     }
 
     /// Bias forces and gravity `h(q, v) = RNEA(q, v, 0)` (nv).
-    fn nle<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn nle<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?);
         self.check_q(&q)?;
         let mut d = self.work();
@@ -330,7 +343,8 @@ impl Model {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, v, t) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("tau", tau, Size::V)?);
+        let (q, v, t) =
+            (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("tau", tau, Size::V)?);
         self.check_q(&q)?;
         let mut d = self.work();
         let a = alg::aba(&self.inner, &mut d, &q, &v, &t).map_err(value_error)?;
@@ -632,7 +646,10 @@ impl Model {
         let tau_out = one("tau", tau, Quantity::Force)?;
         let v_out = match (&v_native, to) {
             (Some(vn), true) => Some(
-                m.vector_to_layout(layout, Quantity::Velocity, &q_native, None, vn).map_err(value_error)?.as_slice().to_vec(),
+                m.vector_to_layout(layout, Quantity::Velocity, &q_native, None, vn)
+                    .map_err(value_error)?
+                    .as_slice()
+                    .to_vec(),
             ),
             (Some(vn), false) => Some(vn.clone()),
             (None, _) => None,
@@ -671,25 +688,89 @@ fn human(height: f64, mass: f64, sex: &str, variants: Option<Vec<String>>) -> Py
     humdyn::human::human(&o).map(Model::new).map_err(value_error)
 }
 
-/// Runs a scenario file; returns `(columns, samples)`: the column names
-/// and a T × len(columns) array (the `humdyn run` time series).
-#[pyfunction]
-fn _run_scenario<'py>(py: Python<'py>, path: PathBuf) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-    if !path.is_file() {
-        return Err(PyOSError::new_err(format!("{}: no such file", path.display())));
+/// A scenario file's text with `overrides` applied: each dotted key
+/// (`body.human.mass`, `simulation.duration`, `check` excluded) set to its
+/// value; the tables on the way are made where missing.
+fn overridden(text: &str, overrides: &[(String, toml::Value)]) -> Result<String, String> {
+    let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    for (key, value) in overrides {
+        let parts: Vec<&str> = key.split('.').collect();
+        let (last, path) = parts.split_last().ok_or_else(|| format!("override `{key}`: an empty key"))?;
+        let mut table = &mut doc;
+        for p in path {
+            let entry = table.entry(p.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            table = entry
+                .as_table_mut()
+                .ok_or_else(|| format!("override `{key}`: `{p}` is not a table in the scenario"))?;
+        }
+        table.insert(last.to_string(), value.clone());
     }
-    let scenario = humdyn::io::scenario::Scenario::from_file(&path).map_err(value_error)?;
+    toml::to_string(&doc).map_err(|e| e.to_string())
+}
+
+/// A Python value as a TOML value (numbers, booleans, strings, lists).
+fn to_toml_value(key: &str, x: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if let Ok(b) = x.extract::<bool>() {
+        return Ok(toml::Value::Boolean(b));
+    }
+    if x.is_instance_of::<pyo3::types::PyInt>() {
+        return Ok(toml::Value::Integer(x.extract()?));
+    }
+    if let Ok(f) = x.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    if let Ok(s) = x.extract::<String>() {
+        return Ok(toml::Value::String(s));
+    }
+    if let Ok(items) = x.extract::<Vec<Bound<'_, PyAny>>>() {
+        return items.iter().map(|i| to_toml_value(key, i)).collect::<PyResult<Vec<_>>>().map(toml::Value::Array);
+    }
+    Err(PyValueError::new_err(format!(
+        "overrides[{key:?}]: expected a number, a boolean, a string or a list, got {}",
+        x.get_type().name()?
+    )))
+}
+
+/// Runs a forward scenario file, with `overrides` (dotted keys of the
+/// file, e.g. `{"body.human.mass": 80.0}`) applied; returns `(columns,
+/// samples)`: the column names and a T × len(columns) array (the `humdyn
+/// run` time series). The simulation runs without the GIL.
+#[pyfunction]
+#[pyo3(signature = (path, overrides = None))]
+fn _run_scenario<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    overrides: Option<&Bound<'py, pyo3::types::PyDict>>,
+) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(&path).map_err(|e| PyOSError::new_err(format!("{file}: {e}")))?;
+    let mut changes = vec![];
+    if let Some(o) = overrides {
+        for (k, v) in o.iter() {
+            let key: String = k.extract().map_err(|_| PyValueError::new_err("overrides: keys are dotted strings"))?;
+            changes.push((key.clone(), to_toml_value(&key, &v)?));
+        }
+    }
+    let scenario = if changes.is_empty() {
+        humdyn::io::scenario::Scenario::from_file(&path).map_err(value_error)?
+    } else {
+        let text = overridden(&text, &changes).map_err(|e| PyValueError::new_err(format!("{file}: {e}")))?;
+        let spec = humdyn::io::scenario::parse(&text)
+            .map_err(|e| PyValueError::new_err(format!("{file} (overridden): {e}")))?;
+        let base = path.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
+        humdyn::io::scenario::Scenario::from_spec(&spec, &base)
+            .map_err(|e| PyValueError::new_err(format!("{file} (overridden): {e}")))?
+    };
     if scenario.motion.is_some() {
         return Err(PyValueError::new_err(format!(
-            "{}: a prescribed motion ([motion]) runs through `humdyn run`; run_scenario simulates forward scenarios",
-            path.display()
+            "{file}: a prescribed motion ([motion]) runs through `humdyn run`; run_scenario simulates forward scenarios"
         )));
     }
     let out = py.detach(move || {
         let humdyn::io::scenario::Scenario { model, q0, v0, forces, settings, .. } = scenario;
         humdyn::sim::simulate(&model, forces, &settings, &q0, &v0, &mut |_| {})
     });
-    let out = out.map_err(value_error)?;
+    let out = out.map_err(|e| PyValueError::new_err(format!("{file}: {e}")))?;
     let columns = out.recording.columns().to_vec();
     let rows = out.recording.len();
     let values: Vec<f64> = out.recording.rows().flat_map(|r| r.iter().copied()).collect();

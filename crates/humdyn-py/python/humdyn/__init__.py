@@ -12,8 +12,9 @@ array is an owned copy.
 
 from ._humdyn import Model, __version__, human
 from ._humdyn import _run_scenario
+from . import batch  # noqa: E402  (after the names it uses)
 
-__all__ = ["Model", "Results", "human", "run_scenario", "__version__"]
+__all__ = ["Model", "Results", "batch", "human", "run_scenario", "__version__"]
 
 
 class Results:
@@ -48,8 +49,9 @@ class Results:
         return pd.DataFrame(self.data, columns=self.columns)
 
 
-def run_scenario(path):
+def run_scenario(path, overrides=None):
     """Simulates a forward scenario file (as ``humdyn run``) and returns its
-    samples as ``Results``."""
-    columns, data = _run_scenario(str(path))
+    samples as ``Results``. ``overrides`` sets keys of the file by their
+    dotted names, e.g. ``{"body.human.mass": 80.0, "simulation.duration": 0.5}``."""
+    columns, data = _run_scenario(str(path), overrides)
     return Results(columns, data)

@@ -76,6 +76,18 @@ class Model:
         """τ for every sample: q (T, nq), v and a (T, nv) → (T, nv); no GIL."""
     def aba_batch(self, q: Matrix, v: Matrix, tau: Matrix) -> Matrix:
         """a for every sample: q (T, nq), v and tau (T, nv) → (T, nv); no GIL."""
+    def to_pinocchio(self, q: ArrayLike, v: Optional[ArrayLike] = None, a: Optional[ArrayLike] = None,
+                     tau: Optional[ArrayLike] = None) -> tuple[Matrix, Optional[Matrix], Optional[Matrix], Optional[Matrix]]:
+        """(q, v, a, tau) in Pinocchio's layout (quaternion (x, y, z, w), free joint (v, ω) local); joints not reordered."""
+    def from_pinocchio(self, q: ArrayLike, v: Optional[ArrayLike] = None, a: Optional[ArrayLike] = None,
+                       tau: Optional[ArrayLike] = None) -> tuple[Matrix, Optional[Matrix], Optional[Matrix], Optional[Matrix]]:
+        """The inverse of to_pinocchio."""
+    def to_mujoco(self, q: ArrayLike, v: Optional[ArrayLike] = None, a: Optional[ArrayLike] = None,
+                  tau: Optional[ArrayLike] = None) -> tuple[Matrix, Optional[Matrix], Optional[Matrix], Optional[Matrix]]:
+        """(qpos, qvel, qacc, qfrc) in MuJoCo's layout (quaternion (w, x, y, z), free joint linear velocity world, angular body); a needs v."""
+    def from_mujoco(self, q: ArrayLike, v: Optional[ArrayLike] = None, a: Optional[ArrayLike] = None,
+                    tau: Optional[ArrayLike] = None) -> tuple[Matrix, Optional[Matrix], Optional[Matrix], Optional[Matrix]]:
+        """The inverse of to_mujoco."""
     def to_toml(self) -> str:
         """The model as humdyn's lossless TOML model file."""
 
@@ -84,4 +96,4 @@ def human(height: float, mass: float, sex: str = "male", variants: Optional[Sequ
     variants ``euler``, ``rigid-spine``, ``revolute-elbows``, ``ellipsoids``."""
 
 def _model_from_toml(text: bytes) -> Model: ...
-def _run_scenario(path: str) -> tuple[list[str], Matrix]: ...
+def _run_scenario(path: str, overrides: Optional[dict] = None) -> tuple[list[str], Matrix]: ...
