@@ -159,3 +159,50 @@ def test_a_scenario_runs_and_its_columns_are_named():
     with pytest.raises(KeyError, match="no column"):
         results["nope"]
     assert np.isfinite(v0)
+
+
+def test_a_conservative_simulation_keeps_its_energy(body):
+    q = body.pose("standing")
+    rng = np.random.default_rng(5)
+    v = 0.3 * rng.standard_normal(body.nv)
+    run = humdyn.simulate(body, q, v, duration=0.5, rate=50, rtol=1e-10, atol=1e-10, damping=False, limits=False)
+    e = run["total_energy"]
+    assert len(run) == 26
+    assert np.abs(e - e[0]).max() < 1e-6 * abs(e[0])
+    with pytest.raises(ValueError, match="integrator"):
+        humdyn.simulate(body, q, v, integrator="euler")
+    with pytest.raises(ValueError, match=r"v0: expected shape \(55,\)"):
+        humdyn.simulate(body, q, q)
+
+
+def data_dir():
+    import os
+
+    for d in [os.environ.get("HUMDYN_DATA"), REPO.parent / "shared" / "data"]:
+        if d and (pathlib.Path(d) / "opensim-gait10dof" / "subject01.osim").is_file():
+            return pathlib.Path(d) / "opensim-gait10dof"
+    pytest.skip("the public walking trial (../shared/data/opensim-gait10dof) is not here")
+
+
+def test_inverse_dynamics_of_the_walking_trial_matches_opensim():
+    d = data_dir()
+    sol = humdyn.inverse_dynamics(d / "subject01_walk_IK.mot", grf=d / "subject01_walk_grf.mot",
+                                  loads=d / "subject01_walk_grf.xml", model=d / "subject01.osim",
+                                  filter="opensim", cutoff=6.0)
+    # OpenSim's own inverse dynamics of the same trial
+    lines = (d / "subject01_walk_ID.sto").read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.strip().lower() == "endheader") + 1
+    labels = lines[start].split("\t")
+    ref = np.array([[float(x) for x in line.split("\t")] for line in lines[start + 1:] if line.strip()])
+    worst = 0.0
+    for k, name in enumerate(labels[1:], start=1):
+        if name in sol.generalized.columns:
+            n = min(len(ref), len(sol.generalized))
+            worst = max(worst, np.abs(sol.generalized[name][:n] - ref[:n, k]).max())
+    print(f"walking trial: generalized forces within {worst:.2e} of OpenSim's")
+    assert worst < 1e-3
+    assert sol.residuals["body_weight_n"] > 0
+    with pytest.raises(ValueError, match="either model"):
+        humdyn.inverse_dynamics(d / "subject01_walk_IK.mot")
+    with pytest.raises(ValueError, match="filter"):
+        humdyn.inverse_dynamics(d / "subject01_walk_IK.mot", model=d / "subject01.osim", filter="kalman")

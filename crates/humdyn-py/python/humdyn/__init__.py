@@ -11,10 +11,10 @@ array is an owned copy.
 """
 
 from ._humdyn import Model, __version__, human
-from ._humdyn import _run_scenario
+from ._humdyn import _inverse_dynamics, _run_scenario, _simulate
 from . import batch  # noqa: E402  (after the names it uses)
 
-__all__ = ["Model", "Results", "batch", "human", "run_scenario", "__version__"]
+__all__ = ["InverseDynamics", "Model", "Results", "batch", "human", "inverse_dynamics", "run_scenario", "simulate", "__version__"]
 
 
 class Results:
@@ -55,3 +55,42 @@ def run_scenario(path, overrides=None):
     dotted names, e.g. ``{"body.human.mass": 80.0, "simulation.duration": 0.5}``."""
     columns, data = _run_scenario(str(path), overrides)
     return Results(columns, data)
+
+
+def simulate(model, q0, v0, duration=1.0, rate=100.0, formulation="reduced", integrator="bdf", rtol=1e-6,
+             atol=1e-8, damping=True, limits=True):
+    """Simulates ``model`` from ``q0`` (nq,) and ``v0`` (nv,) under its joint
+    springs, damping and limits (no contacts, no actuation: use a scenario
+    file for those) for ``duration`` s, sampled at ``rate`` per s; returns
+    the samples as ``Results`` (the columns of ``humdyn simulate``). The
+    simulation runs without the GIL."""
+    columns, data = _simulate(model, q0, v0, duration, rate, formulation, integrator, rtol, atol, damping, limits)
+    return Results(columns, data)
+
+
+class InverseDynamics:
+    """An inverse-dynamics solution: ``generalized`` (``<coordinate>_moment``
+    N·m or ``_force`` N), ``kinematics``, ``reactions``, ``kinetics`` (each
+    ``Results``), ``residuals`` (the root residual's RMS and peak, N and
+    N·m, and the body weight) and ``notes``."""
+
+    def __init__(self, tables, residuals, notes):
+        for name, (columns, data) in tables:
+            setattr(self, name, Results(columns, data))
+        self.residuals = dict(residuals)
+        self.notes = list(notes)
+
+    def __repr__(self):
+        return f"InverseDynamics({len(self.generalized)} frames, residual force RMS {self.residuals['force_rms_n']:.2f} N)"
+
+
+def inverse_dynamics(motion, grf=None, loads=None, model=None, height=None, mass=None, sex="male",
+                     filter="butterworth", cutoff=6.0, order=2):
+    """Inverse dynamics of a recorded trial, as ``humdyn inverse``: ``motion``
+    an OpenSim coordinate file, ``grf`` its force plates (``loads`` the
+    ExternalLoads .xml), and either ``model`` (.osim) or ``height`` and
+    ``mass`` (the generic human body; ground reactions estimated without
+    ``grf``). Returns an ``InverseDynamics``."""
+    opt = lambda p: None if p is None else str(p)
+    return InverseDynamics(*_inverse_dynamics(str(motion), opt(grf), opt(loads), opt(model), height, mass, sex,
+                                              filter, cutoff, order))
