@@ -166,8 +166,17 @@ fn matrix_out<'py>(
     flat.reshape([rows, cols])
 }
 
-/// An nalgebra matrix as a 2-D numpy array (row-major copy).
-fn dmatrix_out<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+/// An nalgebra matrix (any size and storage) as a 2-D numpy array
+/// (row-major copy).
+fn dmatrix_out<'py, R, C, St>(
+    py: Python<'py>,
+    m: &nalgebra::Matrix<f64, R, C, St>,
+) -> PyResult<Bound<'py, PyArray2<f64>>>
+where
+    R: nalgebra::Dim,
+    C: nalgebra::Dim,
+    St: nalgebra::RawStorage<f64, R, C>,
+{
     let (r, c) = m.shape();
     let mut v = Vec::with_capacity(r * c);
     for i in 0..r {
@@ -403,14 +412,7 @@ impl Model {
             .ok_or_else(|| PyValueError::new_err(format!("frame: no frame `{frame}` in the model")))?;
         let mut d = self.work();
         let j = alg::frame_jacobian(&self.inner, &mut d, &q, f, reference).map_err(value_error)?;
-        let (r, c) = j.shape();
-        let mut v = Vec::with_capacity(r * c);
-        for i in 0..r {
-            for k in 0..c {
-                v.push(j[(i, k)]);
-            }
-        }
-        matrix_out(py, r, c, v)
+        dmatrix_out(py, j)
     }
 
     /// Inverse dynamics of every sample of a trial: `q` (T × nq), `v` and
@@ -771,10 +773,16 @@ fn _run_scenario<'py>(
         humdyn::sim::simulate(&model, forces, &settings, &q0, &v0, &mut |_| {})
     });
     let out = out.map_err(|e| PyValueError::new_err(format!("{file}: {e}")))?;
-    let columns = out.recording.columns().to_vec();
-    let rows = out.recording.len();
-    let values: Vec<f64> = out.recording.rows().flat_map(|r| r.iter().copied()).collect();
-    Ok((columns.clone(), matrix_out(py, rows, columns.len(), values)?))
+    recording_out(py, &out.recording)
+}
+
+/// A run's samples as `(columns, samples)`.
+fn recording_out<'py>(
+    py: Python<'py>,
+    r: &humdyn::sim::Recording,
+) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    let values: Vec<f64> = r.rows().flat_map(|row| row.iter().copied()).collect();
+    Ok((r.columns().to_vec(), matrix_out(py, r.len(), r.columns().len(), values)?))
 }
 
 /// A table's labels and rows as `(columns, samples)`.
@@ -946,10 +954,7 @@ fn _simulate<'py>(
     let engine = &model.inner;
     let out =
         py.detach(|| humdyn::sim::simulate(engine, forces, &settings, &q0, &v0, &mut |_| {})).map_err(value_error)?;
-    let columns = out.recording.columns().to_vec();
-    let rows = out.recording.len();
-    let values: Vec<f64> = out.recording.rows().flat_map(|r| r.iter().copied()).collect();
-    Ok((columns.clone(), matrix_out(py, rows, columns.len(), values)?))
+    recording_out(py, &out.recording)
 }
 
 /// The native module.
