@@ -148,6 +148,41 @@ def test_dynamics_agree_with_pinocchio(name):
     assert worst["rnea"] < 1e-8 and worst["crba"] < 1e-9 and worst["aba"] < 1e-8
 
 
+def test_jacobians_mass_centres_and_energies_agree_with_pinocchio():
+    pin = pytest.importorskip("pinocchio")
+    path = MODELS / "simple_humanoid.urdf"
+    model = humdyn.Model.from_urdf(path, floating=True)
+    pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    pd = pm.createData()
+    order = [model.v_names.index(pm.names[j]) for j in range(2, pm.njoints)]
+    rng = np.random.default_rng(21)
+    worst = {"jacobian": 0.0, "com": 0.0, "kinetic": 0.0, "potential": 0.0}
+    compared = 0
+    for _ in range(5):
+        q, v, _ = random_state(model, rng)
+        pq, pv, _, _ = model.to_pinocchio(q, v)
+        perm = lambda x, n0: np.concatenate([x[:n0], x[n0:][np.array(order) - 6]])
+        pq, pv = perm(pq, 7), perm(pv, 6)
+        pin.forwardKinematics(pm, pd, pq, pv)
+        pin.updateFramePlacements(pm, pd)
+        pin.computeJointJacobians(pm, pd, pq)
+        for frame in ["r_ankle", "l_ankle", "torso", "RARM_LINK2"]:
+            compared += 1
+            jp = pin.getFrameJacobian(pm, pd, pm.getFrameId(frame), pin.LOCAL_WORLD_ALIGNED)
+            jh = model.jacobian(q, frame)  # rows (ω, v); Pinocchio's rows (v, ω)
+            jh = np.vstack([jh[3:], jh[:3]])
+            # both map the same velocity to the same frame motion
+            worst["jacobian"] = max(worst["jacobian"], np.abs(jp @ pv - jh @ v).max())
+        worst["com"] = max(worst["com"], np.abs(pin.centerOfMass(pm, pd, pq) - model.com(q)).max())
+        worst["kinetic"] = max(worst["kinetic"], abs(pin.computeKineticEnergy(pm, pd, pq, pv) - model.kinetic_energy(q, v)))
+        pe = pin.computePotentialEnergy(pm, pd, pq)
+        worst["potential"] = max(worst["potential"], abs(pe - model.potential_energy(q)))
+    print(f"simple_humanoid.urdf: within {worst} of Pinocchio ({compared} frame Jacobians)")
+    assert compared == 20
+    assert worst["jacobian"] < 1e-12 and worst["com"] < 1e-13
+    assert worst["kinetic"] < 1e-10 and worst["potential"] < 1e-9
+
+
 def test_a_scenario_runs_and_its_columns_are_named():
     results = humdyn.run_scenario(REPO / "scenarios" / "somersault-flight.toml")
     assert len(results) == 161
