@@ -415,6 +415,61 @@ impl Model {
         dmatrix_out(py, j)
     }
 
+    /// The names of the kinematic chains (paper 000's five for the human
+    /// body: `trunk`, the legs and the arms).
+    #[getter]
+    fn chain_names(&self) -> Vec<String> {
+        self.inner.chains().iter().map(|c| c.name.clone()).collect()
+    }
+
+    /// Paper 000's coupled model, eq 12: `τ = H(q) a + h(q, v) − Σ J_iᵀ φ_i`
+    /// (nv), with `reactions` a dict from chain name to the external
+    /// wrench on its end segment, `(force, moment)` (N, and N·m about the
+    /// end segment's mass centre, world axes; each of shape (3,)).
+    #[pyo3(signature = (q, v, a, reactions = None))]
+    fn coupled_model<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+        reactions: Option<&Bound<'py, pyo3::types::PyDict>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, v, a) = (self.vector("q", q, Size::Q)?, self.vector("v", v, Size::V)?, self.vector("a", a, Size::V)?);
+        self.check_q(&q)?;
+        let mut list = vec![];
+        for (k, w) in reactions.map(|r| r.iter().collect::<Vec<_>>()).unwrap_or_default() {
+            let name: String = k.extract().map_err(|_| PyValueError::new_err("reactions: keys are chain names"))?;
+            let chain = self.inner.chains().iter().position(|c| c.name == name).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "reactions: no chain `{name}` (chains: {})",
+                    self.chain_names().join(", ")
+                ))
+            })?;
+            let (f, m): (Bound<'py, PyAny>, Bound<'py, PyAny>) = w
+                .extract()
+                .map_err(|_| PyValueError::new_err(format!("reactions[{name:?}]: expected a pair (force, moment)")))?;
+            let three = |what: &str, x: &Bound<'py, PyAny>| -> PyResult<nalgebra::Vector3<f64>> {
+                let label = format!("reactions[{name:?}].{what}");
+                let arr = float_array(&label, x)?;
+                if arr.shape() != [3] {
+                    return Err(PyValueError::new_err(format!(
+                        "{label}: expected shape (3,), got {}",
+                        shape_text(arr.shape())
+                    )));
+                }
+                let r: PyReadonlyArray1<'_, f64> = arr.as_any().extract()?;
+                let v = r.as_array().to_vec();
+                finite(&label, &v)?;
+                Ok(nalgebra::Vector3::new(v[0], v[1], v[2]))
+            };
+            list.push(alg::ChainReaction { chain, force: three("force", &f)?, moment: three("moment", &m)? });
+        }
+        let mut d = self.work();
+        let tau = alg::coupled_model(&self.inner, &mut d, &q, &v, &a, &list).map_err(value_error)?;
+        Ok(vector_out(py, tau.as_slice()))
+    }
+
     /// Inverse dynamics of every sample of a trial: `q` (T × nq), `v` and
     /// `a` (T × nv) give `τ` (T × nv), computed in Rust without the GIL.
     fn rnea_batch<'py>(

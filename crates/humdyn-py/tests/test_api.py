@@ -55,6 +55,23 @@ def test_inverse_and_forward_dynamics_agree_with_the_mass_matrix(body):
         assert body.kinetic_energy(q, v) == pytest.approx(0.5 * v @ h @ v, rel=1e-10)
 
 
+def test_the_coupled_model_is_rnea_less_the_chains_reactions(body):
+    # paper 000's eq 12: without reactions it is RNEA; feet carrying the
+    # weight leave the standing body's root nothing to carry
+    assert body.chain_names == ["trunk", "leg_r", "leg_l", "arm_r", "arm_l"]
+    rng = np.random.default_rng(9)
+    q, v, a = random_state(body, rng)
+    np.testing.assert_allclose(body.coupled_model(q, v, a), body.rnea(q, v, a), atol=1e-9)
+    q, z = body.pose("standing"), np.zeros(body.nv)
+    half = [0.0, 0.0, 70.0 * 9.81 / 2]
+    tau = body.coupled_model(q, z, z, {"leg_r": (half, [0.0, 0.0, 0.0]), "leg_l": (half, [0.0, 0.0, 0.0])})
+    assert abs(tau[5]) < 1e-9 and abs(body.rnea(q, z, z)[5] - 70.0 * 9.81) < 1e-9
+    with pytest.raises(ValueError, match="no chain `leg`"):
+        body.coupled_model(q, z, z, {"leg": (half, half)})
+    with pytest.raises(ValueError, match=r'reactions\["leg_r"\].force: expected shape \(3,\)'):
+        body.coupled_model(q, z, z, {"leg_r": ([1.0, 2.0], half)})
+
+
 def test_batch_forms_equal_the_calls_one_by_one(body):
     rng = np.random.default_rng(3)
     states = [random_state(body, rng) for _ in range(20)]

@@ -72,6 +72,13 @@ class Model:
     def jacobian(self, q: ArrayLike, frame: str, reference: str = "local_world_aligned") -> Matrix:
         """The frame's Jacobian, shape (6, nv), rows angular then linear;
         reference ``world``, ``local`` or ``local_world_aligned``."""
+    @property
+    def chain_names(self) -> list[str]:
+        """The kinematic chains (paper 000's trunk, legs and arms for the human body)."""
+    def coupled_model(self, q: ArrayLike, v: ArrayLike, a: ArrayLike,
+                      reactions: Optional[dict[str, tuple[ArrayLike, ArrayLike]]] = None) -> Matrix:
+        """Eq 12: τ = H a + h − Σ J_iᵀ φ_i, shape (nv,); reactions maps a chain name to
+        (force N, moment N·m about the end segment's mass centre), world axes, each (3,)."""
     def rnea_batch(self, q: Matrix, v: Matrix, a: Matrix) -> Matrix:
         """τ for every sample: q (T, nq), v and a (T, nv) → (T, nv); no GIL."""
     def aba_batch(self, q: Matrix, v: Matrix, tau: Matrix) -> Matrix:
