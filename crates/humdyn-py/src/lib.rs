@@ -86,8 +86,15 @@ impl Model {
         Ok(v)
     }
 
-    /// `x` as `T` rows of `size` finite float64 values (row-major).
-    fn matrix(&self, name: &str, x: &Bound<'_, PyAny>, size: Size, rows: Option<usize>) -> PyResult<(usize, Vec<f64>)> {
+    /// `x` as `T` rows of `size` float64 values: its row count and the
+    /// array, borrowed read-only (see [`rows_of`]).
+    fn matrix<'py>(
+        &self,
+        name: &str,
+        x: &Bound<'py, PyAny>,
+        size: Size,
+        rows: Option<usize>,
+    ) -> PyResult<(usize, PyReadonlyArray2<'py, f64>)> {
         let (n, what) = self.expected(size);
         let array = float_array(name, x)?;
         let shape = array.shape().to_vec();
@@ -99,18 +106,71 @@ impl Model {
                 shape_text(&shape)
             )));
         }
-        let a: PyReadonlyArray2<'_, f64> = array.as_any().extract()?;
-        let v: Vec<f64> = match a.as_slice() {
-            Ok(s) => s.to_vec(),
-            Err(_) => a.as_array().iter().copied().collect(),
-        };
-        finite(name, &v)?;
-        Ok((shape[0], v))
+        Ok((shape[0], array.as_any().extract()?))
+    }
+
+    /// The batch form of `f` (an algorithm of `(q, v, x)` giving nv
+    /// values) over the rows of `q` (T × nq), `v` and `x` (T × nv): the
+    /// inputs borrowed where C-contiguous, the output written in place,
+    /// without the GIL.
+    #[allow(clippy::type_complexity)]
+    fn batch<'py>(
+        &self,
+        py: Python<'py>,
+        (q, v, x): (&Bound<'py, PyAny>, &Bound<'py, PyAny>, &Bound<'py, PyAny>),
+        x_name: &str,
+        f: for<'d> fn(
+            &Engine,
+            &'d mut humdyn::Data,
+            &[f64],
+            &[f64],
+            &[f64],
+        ) -> Result<&'d nalgebra::DVector<f64>, humdyn::Error>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (t, q) = self.matrix("q", q, Size::Q, None)?;
+        let (_, v) = self.matrix("v", v, Size::V, Some(t))?;
+        let (_, x) = self.matrix(x_name, x, Size::V, Some(t))?;
+        let mut keep = [vec![], vec![], vec![]];
+        let [kq, kv, kx] = &mut keep;
+        let (q, v, x) = (rows_of("q", &q, kq)?, rows_of("v", &v, kv)?, rows_of(x_name, &x, kx)?);
+        let (nq, nv) = (self.inner.nq(), self.inner.nv());
+        for r in 0..t {
+            self.check_q(&q[r * nq..(r + 1) * nq]).map_err(|e| PyValueError::new_err(format!("row {r}: {e}")))?;
+        }
+        let out = PyArray2::<f64>::zeros(py, [t, nv], false);
+        // SAFETY: the array was just made here, C-contiguous, and nothing
+        // else holds it while it is written
+        let buf = unsafe { out.as_slice_mut() }.map_err(value_error)?;
+        let model = &self.inner;
+        py.detach(|| -> Result<(), humdyn::Error> {
+            let mut d = model.data();
+            for r in 0..t {
+                let y = f(model, &mut d, &q[r * nq..(r + 1) * nq], &v[r * nv..(r + 1) * nv], &x[r * nv..(r + 1) * nv])?;
+                buf[r * nv..(r + 1) * nv].copy_from_slice(y.as_slice());
+            }
+            Ok(())
+        })
+        .map_err(value_error)?;
+        Ok(out)
     }
 
     fn check_q(&self, q: &[f64]) -> PyResult<()> {
         self.inner.check_configuration("q", q, humdyn::model::QUATERNION_TOLERANCE).map_err(value_error)
     }
+}
+
+/// The values of a T × n array, row-major: borrowed when it is
+/// C-contiguous, else copied into `keep`; all finite.
+fn rows_of<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, keep: &'a mut Vec<f64>) -> PyResult<&'a [f64]> {
+    let values = match a.as_slice() {
+        Ok(s) => s,
+        Err(_) => {
+            *keep = a.as_array().iter().copied().collect();
+            keep.as_slice()
+        }
+    };
+    finite(name, values)?;
+    Ok(values)
 }
 
 /// The float64 numpy array `x` is (or that a list or tuple of numbers
@@ -479,30 +539,7 @@ impl Model {
         v: &Bound<'py, PyAny>,
         a: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (t, q) = self.matrix("q", q, Size::Q, None)?;
-        let (_, v) = self.matrix("v", v, Size::V, Some(t))?;
-        let (_, a) = self.matrix("a", a, Size::V, Some(t))?;
-        let (nq, nv) = (self.inner.nq(), self.inner.nv());
-        for r in 0..t {
-            self.check_q(&q[r * nq..(r + 1) * nq]).map_err(|e| PyValueError::new_err(format!("row {r}: {e}")))?;
-        }
-        let model = &self.inner;
-        let out = py.detach(|| -> Result<Vec<f64>, humdyn::Error> {
-            let mut d = model.data();
-            let mut out = vec![0.0; t * nv];
-            for r in 0..t {
-                let tau = alg::rnea(
-                    model,
-                    &mut d,
-                    &q[r * nq..(r + 1) * nq],
-                    &v[r * nv..(r + 1) * nv],
-                    &a[r * nv..(r + 1) * nv],
-                )?;
-                out[r * nv..(r + 1) * nv].copy_from_slice(tau.as_slice());
-            }
-            Ok(out)
-        });
-        matrix_out(py, t, nv, out.map_err(value_error)?)
+        self.batch(py, (q, v, a), "a", alg::rnea::<f64>)
     }
 
     /// Forward dynamics of every sample: `q` (T × nq), `v`, `tau`
@@ -514,30 +551,7 @@ impl Model {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (t, q) = self.matrix("q", q, Size::Q, None)?;
-        let (_, v) = self.matrix("v", v, Size::V, Some(t))?;
-        let (_, tau) = self.matrix("tau", tau, Size::V, Some(t))?;
-        let (nq, nv) = (self.inner.nq(), self.inner.nv());
-        for r in 0..t {
-            self.check_q(&q[r * nq..(r + 1) * nq]).map_err(|e| PyValueError::new_err(format!("row {r}: {e}")))?;
-        }
-        let model = &self.inner;
-        let out = py.detach(|| -> Result<Vec<f64>, humdyn::Error> {
-            let mut d = model.data();
-            let mut out = vec![0.0; t * nv];
-            for r in 0..t {
-                let acc = alg::aba(
-                    model,
-                    &mut d,
-                    &q[r * nq..(r + 1) * nq],
-                    &v[r * nv..(r + 1) * nv],
-                    &tau[r * nv..(r + 1) * nv],
-                )?;
-                out[r * nv..(r + 1) * nv].copy_from_slice(acc.as_slice());
-            }
-            Ok(out)
-        });
-        matrix_out(py, t, nv, out.map_err(value_error)?)
+        self.batch(py, (q, v, tau), "tau", alg::aba::<f64>)
     }
 
     /// Converts humdyn states to Pinocchio's layout: `(q, v, a, tau)` with
