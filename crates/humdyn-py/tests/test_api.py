@@ -165,6 +165,50 @@ def test_dynamics_agree_with_pinocchio(name):
     assert worst["rnea"] < 1e-8 and worst["crba"] < 1e-9 and worst["aba"] < 1e-8
 
 
+def test_inverse_dynamics_agrees_with_mujoco():
+    mujoco = pytest.importorskip("mujoco")
+    import sys
+
+    sys.path.insert(0, str(REPO / "tools"))
+    from mujoco_bench import load_model  # the URDF read as the timing comparison reads it
+
+    path = MODELS / "simple_humanoid.urdf"
+    model = humdyn.Model.from_urdf(path, floating=True)
+    m, _, balanced = load_model(str(path), True, False)
+    assert not balanced
+    # no contacts, limits, springs or dampers: the rigid-body dynamics alone
+    flags = ["mjDSBL_CONTACT", "mjDSBL_LIMIT", "mjDSBL_SPRING", "mjDSBL_DAMPER", "mjDSBL_PASSIVE", "mjDSBL_CONSTRAINT"]
+    for f in flags:
+        if hasattr(mujoco.mjtDisableBit, f):
+            m.opt.disableflags |= int(getattr(mujoco.mjtDisableBit, f))
+    m.dof_armature[:] = 0.0
+    d = mujoco.MjData(m)
+    # MuJoCo's hinge joints matched to humdyn's velocity coordinates by name
+    hinges = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+    dof = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j): m.jnt_dofadr[j] for j in hinges}
+    qadr = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j): m.jnt_qposadr[j] for j in hinges}
+    names = model.v_names
+    rng = np.random.default_rng(13)
+    worst = 0.0
+    for _ in range(5):
+        q, v, a = random_state(model, rng)
+        mq, mv, ma, _ = model.to_mujoco(q, v, a)
+        qpos, qvel, qacc = np.zeros(m.nq), np.zeros(m.nv), np.zeros(m.nv)
+        qpos[:7], qvel[:6], qacc[:6] = mq[:7], mv[:6], ma[:6]
+        for n, k in dof.items():
+            i = names.index(n)
+            qvel[k], qacc[k] = mv[i], ma[i]
+            qpos[qadr[n]] = mq[i + 1]  # humdyn's q has the quaternion's extra entry before the joints
+        d.qpos[:], d.qvel[:], d.qacc[:] = qpos, qvel, qacc
+        mujoco.mj_inverse(m, d)
+        tau = model.to_mujoco(q, v, a, model.rnea(q, v, a))[3]
+        worst = max(worst, np.abs(d.qfrc_inverse[:6] - tau[:6]).max())
+        for n, k in dof.items():
+            worst = max(worst, abs(d.qfrc_inverse[k] - tau[names.index(n)]))
+    print(f"simple_humanoid.urdf: inverse dynamics within {worst:.2e} of MuJoCo's")
+    assert worst < 1e-8
+
+
 def test_jacobians_mass_centres_and_energies_agree_with_pinocchio():
     pin = pytest.importorskip("pinocchio")
     path = MODELS / "simple_humanoid.urdf"
