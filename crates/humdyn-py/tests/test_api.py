@@ -302,3 +302,57 @@ def test_inverse_dynamics_of_the_walking_trial_matches_opensim():
         humdyn.inverse_dynamics(d / "subject01_walk_IK.mot")
     with pytest.raises(ValueError, match="filter"):
         humdyn.inverse_dynamics(d / "subject01_walk_IK.mot", model=d / "subject01.osim", filter="kalman")
+
+
+def test_a_batch_of_trials_reports_a_malformed_file_and_completes_the_rest(tmp_path):
+    import functools
+
+    from humdyn import batch
+
+    d = data_dir()
+    broken = tmp_path / "broken.mot"
+    broken.write_text("not a storage file\n")
+    run = functools.partial(humdyn.inverse_dynamics, model=d / "subject01.osim", filter="opensim")
+    done = batch.map(run, [d / "subject01_walk_IK.mot", broken, d / "subject01_walk_IK.mot"], backend="local",
+                     workers=2, progress=False)
+    assert [r.ok for r in done] == [True, False, True]
+    assert "broken.mot" in done[1].error
+    assert np.array_equal(done[0].value.generalized.data, done[2].value.generalized.data)
+
+
+def test_every_function_equals_the_command_line_engine(tmp_path):
+    # `humdyn eval` (the Rust command, built by `cargo test --release`) on
+    # the same states: the bindings add nothing and lose nothing (to the
+    # last bits the states' JSON round trip may move: 1e-12 relative)
+    import functools
+    import json
+    import shutil
+    import subprocess
+
+    exe = REPO / "target" / "release" / "humdyn"
+    if not exe.is_file():
+        exe = shutil.which("humdyn")
+    if exe is None:
+        pytest.skip("the humdyn command is not built (cargo build --release -p humdyn-cli)")
+    path = MODELS / "simple_humanoid.urdf"
+    model = humdyn.Model.from_urdf(path, floating=True)
+    rng = np.random.default_rng(17)
+    states = [random_state(model, rng) for _ in range(3)]
+    tau = [rng.standard_normal(model.nv) for _ in states]
+    file = tmp_path / "states.json"
+    file.write_text(json.dumps({"states": [{"q": list(q), "v": list(v), "a": list(a), "tau": list(t)}
+                                           for (q, v, a), t in zip(states, tau)]}))
+    out = tmp_path / "out.json"
+    subprocess.run([str(exe), "eval", str(path), "--floating", "--states", str(file), "-o", str(out)], check=True,
+                   capture_output=True)
+    results = json.loads(out.read_text())["results"]
+    same = functools.partial(np.testing.assert_allclose, rtol=1e-12, atol=1e-12)
+    for ((q, v, a), t), r in zip(zip(states, tau), results):
+        same(model.rnea(q, v, a), r["rnea"])
+        same(model.nle(q, v), r["nle"])
+        same(model.gravity(q), r["gravity"])
+        same(model.aba(q, v, t), r["aba"])
+        same(model.com(q), r["com"])
+        same(model.crba(q), np.array(r["mass_matrix"]))
+        assert model.kinetic_energy(q, v) == pytest.approx(r["kinetic_energy"], rel=1e-12)
+        assert model.potential_energy(q) == pytest.approx(r["potential_energy"], rel=1e-12, abs=1e-12)

@@ -10,6 +10,11 @@ argument, what was expected (nq or nv) and what was found. Every returned
 array is an owned copy.
 """
 
+from os import PathLike
+from typing import Mapping, Optional, Sequence, Union
+
+import numpy as np
+
 from ._humdyn import Model, __version__, human
 from ._humdyn import _inverse_dynamics, _run_scenario, _simulate
 from . import batch  # noqa: E402  (after the names it uses)
@@ -25,18 +30,18 @@ class Results:
     ``results.to_pandas()`` a DataFrame (when pandas is installed).
     """
 
-    def __init__(self, columns, data):
+    def __init__(self, columns: Sequence[str], data: np.ndarray):
         self.columns = list(columns)
         self.data = data
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> np.ndarray:
         try:
             k = self.columns.index(name)
         except ValueError:
             raise KeyError(f"no column {name!r} (columns: {', '.join(self.columns[:8])}, ...)") from None
         return self.data[:, k]
 
-    def __len__(self):
+    def __len__(self) -> int:
         return self.data.shape[0]
 
     def __repr__(self):
@@ -49,7 +54,7 @@ class Results:
         return pd.DataFrame(self.data, columns=self.columns)
 
 
-def run_scenario(path, overrides=None):
+def run_scenario(path: Union[str, PathLike], overrides: Optional[Mapping[str, object]] = None) -> Results:
     """Simulates a forward scenario file (as ``humdyn run``) and returns its
     samples as ``Results``. ``overrides`` sets keys of the file by their
     dotted names, e.g. ``{"body.human.mass": 80.0, "simulation.duration": 0.5}``."""
@@ -57,8 +62,9 @@ def run_scenario(path, overrides=None):
     return Results(columns, data)
 
 
-def simulate(model, q0, v0, duration=1.0, rate=100.0, formulation="reduced", integrator="bdf", rtol=1e-6,
-             atol=1e-8, damping=True, limits=True):
+def simulate(model: Model, q0: np.ndarray, v0: np.ndarray, duration: float = 1.0, rate: float = 100.0,
+             formulation: str = "reduced", integrator: str = "bdf", rtol: float = 1e-6, atol: float = 1e-8,
+             damping: bool = True, limits: bool = True) -> Results:
     """Simulates ``model`` from ``q0`` (nq,) and ``v0`` (nv,) under its joint
     springs, damping and limits (no contacts, no actuation: use a scenario
     file for those) for ``duration`` s, sampled at ``rate`` per s; returns
@@ -84,8 +90,13 @@ class InverseDynamics:
         return f"InverseDynamics({len(self.generalized)} frames, residual force RMS {self.residuals['force_rms_n']:.2f} N)"
 
 
-def inverse_dynamics(motion, grf=None, loads=None, model=None, height=None, mass=None, sex="male",
-                     filter="butterworth", cutoff=6.0, order=2):
+Path = Union[str, PathLike]
+
+
+def inverse_dynamics(motion: Path, grf: Optional[Path] = None, loads: Optional[Path] = None,
+                     model: Optional[Path] = None, height: Optional[float] = None, mass: Optional[float] = None,
+                     sex: str = "male", filter: str = "butterworth", cutoff: float = 6.0,
+                     order: int = 2) -> "InverseDynamics":
     """Inverse dynamics of a recorded trial, as ``humdyn inverse``: ``motion``
     an OpenSim coordinate file, ``grf`` its force plates (``loads`` the
     ExternalLoads .xml), and either ``model`` (.osim) or ``height`` and

@@ -22,6 +22,7 @@ import concurrent.futures
 import sys
 import time
 import traceback
+from typing import Any, Callable, Iterable, List, Mapping, Optional
 
 __all__ = ["Done", "map", "scenarios"]
 
@@ -63,7 +64,8 @@ class _Progress:
             sys.stderr.flush()
 
 
-def map(function, items, backend="local", workers=None, progress=True):
+def map(function: Callable[[Any], Any], items: Iterable[Any], backend: str = "local",
+        workers: Optional[int] = None, progress: bool = True) -> List[Done]:
     """Runs ``function(item)`` for every item; returns their ``Done`` in the
     order of ``items``.
 
@@ -127,7 +129,8 @@ class _Scenario:
         return run_scenario(self.path, overrides)
 
 
-def scenarios(path, variants, backend="local", workers=None, progress=True):
+def scenarios(path, variants: Iterable[Mapping[str, object]], backend: str = "local",
+              workers: Optional[int] = None, progress: bool = True) -> List[Done]:
     """Runs the scenario file ``path`` once per dict of ``variants`` (its
     overrides, see ``humdyn.run_scenario``); each ``Done.value`` is the
     variant's ``Results``."""
