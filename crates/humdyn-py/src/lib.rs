@@ -159,6 +159,17 @@ impl Model {
     }
 }
 
+/// `nle` in the batch form's signature (its third input unused).
+fn nle_of<'d>(
+    model: &Engine,
+    data: &'d mut humdyn::Data,
+    q: &[f64],
+    v: &[f64],
+    _: &[f64],
+) -> Result<&'d nalgebra::DVector<f64>, humdyn::Error> {
+    alg::nle(model, data, q, v)
+}
+
 /// The values of a T × n array, row-major: borrowed when it is
 /// C-contiguous, else copied into `keep`; all finite.
 fn rows_of<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, keep: &'a mut Vec<f64>) -> PyResult<&'a [f64]> {
@@ -540,6 +551,17 @@ impl Model {
         a: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         self.batch(py, (q, v, a), "a", alg::rnea::<f64>)
+    }
+
+    /// Bias forces and gravity of every sample: `q` (T × nq) and `v`
+    /// (T × nv) give `h` (T × nv), without the GIL.
+    fn nle_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.batch(py, (q, v, v), "v", nle_of)
     }
 
     /// Forward dynamics of every sample: `q` (T × nq), `v`, `tau`

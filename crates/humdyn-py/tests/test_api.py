@@ -80,6 +80,9 @@ def test_batch_forms_equal_the_calls_one_by_one(body):
     assert tau.shape == (20, body.nv)
     for k in range(20):
         assert np.array_equal(tau[k], body.rnea(q[k], v[k], a[k]))
+    h = body.nle_batch(q, v)
+    for k in range(20):
+        assert np.array_equal(h[k], body.nle(q[k], v[k]))
     acc = body.aba_batch(q, v, tau)
     for k in range(20):
         assert np.array_equal(acc[k], body.aba(q[k], v[k], tau[k]))
@@ -254,6 +257,10 @@ def test_a_scenario_runs_and_its_columns_are_named():
     assert z.max() > z[0] + 0.5
     with pytest.raises(KeyError, match="no column"):
         results["nope"]
+    pd = pytest.importorskip("pandas")
+    frame = results.to_pandas()
+    assert isinstance(frame, pd.DataFrame) and list(frame.columns) == results.columns
+    assert np.array_equal(frame["com_z"].to_numpy(), z)
     assert np.isfinite(v0)
 
 

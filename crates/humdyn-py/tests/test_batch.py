@@ -1,6 +1,7 @@
 """Batches give the results of the runs one by one, on every backend, and
 report a failed task while the others complete."""
 
+import functools
 import operator
 import pathlib
 
@@ -53,7 +54,8 @@ def test_serial_and_local_batches_equal_the_runs_one_by_one(reference):
         batch.map(len, [], backend="slurm")
 
 
-def test_a_ray_batch_equals_the_runs_one_by_one(reference):
+def test_a_ray_batch_equals_the_runs_one_by_one(reference, tmp_path):
+    ray_tmp = tmp_path
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
@@ -68,5 +70,14 @@ def test_a_ray_batch_equals_the_runs_one_by_one(reference):
         for d, m in zip(done[:2], models):
             assert np.array_equal(d.value, m.gravity(q))
         assert "q: expected shape" in done[2].error
+        # a malformed scenario file among the inputs: reported, the others complete
+        broken = pathlib.Path(ray_tmp) / "broken.toml"
+        broken.write_text("[body]\nhuman = { height = 9.0, mass = 70.0, sex = \"male\" }\n")
+        short = {"simulation.duration": 0.05}
+        runs = batch.map(functools.partial(humdyn.run_scenario, overrides=short), [FLIGHT, broken, FLIGHT],
+                         backend="ray", progress=False)
+        assert [r.ok for r in runs] == [True, False, True]
+        assert "broken.toml" in runs[1].error and "height" in runs[1].error
+        assert np.array_equal(runs[0].value.data, humdyn.run_scenario(FLIGHT, short).data)
     finally:
         ray.shutdown()

@@ -81,6 +81,8 @@ class Model:
         (force N, moment N·m about the end segment's mass centre), world axes, each (3,)."""
     def rnea_batch(self, q: Matrix, v: Matrix, a: Matrix) -> Matrix:
         """τ for every sample: q (T, nq), v and a (T, nv) → (T, nv); no GIL."""
+    def nle_batch(self, q: Matrix, v: Matrix) -> Matrix:
+        """h for every sample: q (T, nq), v (T, nv) → (T, nv); no GIL."""
     def aba_batch(self, q: Matrix, v: Matrix, tau: Matrix) -> Matrix:
         """a for every sample: q (T, nq), v and tau (T, nv) → (T, nv); no GIL."""
     def to_pinocchio(self, q: ArrayLike, v: Optional[ArrayLike] = None, a: Optional[ArrayLike] = None,
