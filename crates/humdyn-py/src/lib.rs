@@ -112,7 +112,8 @@ impl Model {
     /// The batch form of `f` (an algorithm of `(q, v, x)` giving nv
     /// values) over the rows of `q` (T × nq), `v` and `x` (T × nv): the
     /// inputs borrowed where C-contiguous, the output written in place,
-    /// without the GIL.
+    /// without the GIL — the caller must not write to the inputs from
+    /// another thread meanwhile (documented in the stubs and docs).
     #[allow(clippy::type_complexity)]
     fn batch<'py>(
         &self,
@@ -787,14 +788,19 @@ fn human(height: f64, mass: f64, sex: &str, variants: Option<Vec<String>>) -> Py
 fn overridden(text: &str, overrides: &[(String, toml::Value)]) -> Result<String, String> {
     let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
     for (key, value) in overrides {
+        if key == "check" || key.starts_with("check.") {
+            return Err(format!(
+                "override `{key}`: the checks ([[check]]) are the scenario's stated outcome, not a parameter"
+            ));
+        }
         let parts: Vec<&str> = key.split('.').collect();
         let (last, path) = parts.split_last().ok_or_else(|| format!("override `{key}`: an empty key"))?;
         let mut table = &mut doc;
         for p in path {
             let entry = table.entry(p.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
-            table = entry
-                .as_table_mut()
-                .ok_or_else(|| format!("override `{key}`: `{p}` is not a table in the scenario"))?;
+            table = entry.as_table_mut().ok_or_else(|| {
+                format!("override `{key}`: `{p}` is not a table in the scenario (arrays of tables such as environment.ball cannot be overridden by key)")
+            })?;
         }
         table.insert(last.to_string(), value.clone());
     }

@@ -20,20 +20,19 @@ const FEET: [&str; 2] = ["foot_r", "foot_l"];
 
 /// Flight phases `(take-off, touchdown)` from the contact events of the
 /// feet (intervals with every foot contact open; one still open at the end
-/// of the run ends there, `touchdown = None`).
-fn flights(events: &[ContactEvent], env: &Environment, t0: f64) -> Vec<(f64, Option<f64>)> {
+/// of the run ends there, `touchdown = None`); `table`'s first row gives the
+/// contacts' states at the start.
+fn flights(table: &Table, events: &[ContactEvent], env: &Environment, t0: f64) -> Vec<(f64, Option<f64>)> {
     let feet: Vec<usize> = (0..env.contacts.len())
         .filter(|&k| env.contacts[k].group.as_deref().is_some_and(|g| FEET.contains(&g)))
         .collect();
     if feet.is_empty() {
         return vec![];
     }
-    // which foot contacts are closed: from the first event of each (its
-    // `from`), open when it has none before the run's first
     let mut closed = vec![false; env.contacts.len()];
     for &k in &feet {
-        let name = &env.contacts[k].name;
-        closed[k] = events.iter().find(|e| &e.contact == name).is_some_and(|e| e.from.is_closed());
+        let column = table.column(&format!("contact_{}", env.contacts[k].name));
+        closed[k] = column.and_then(|c| c.first().copied()).is_some_and(|s| s != 0.0);
     }
     let mut out = vec![];
     let mut airborne = if feet.iter().all(|&k| !closed[k]) { Some(t0) } else { None };
@@ -70,7 +69,7 @@ pub fn key_figures(
     residual_figures(table, &mut f);
     let Some(env) = env else { return f };
     let t0 = time.first().copied().unwrap_or(0.0);
-    let phases = flights(events, env, t0);
+    let phases = flights(table, events, env, t0);
     // flights that begin with a take-off (not the start of the run)
     let airborne: Vec<(f64, Option<f64>)> = phases.iter().copied().filter(|(t, _)| *t > t0).collect();
     f.insert("flight_phases".into(), json!(airborne.len()));
@@ -145,12 +144,14 @@ fn residual_figures(table: &Table, f: &mut Map<String, Value>) {
     }
 }
 
-/// Per ball, its first collision with a foot: the foot's speed at the
-/// impact, the ball's speed after it, the restitution measured and the
-/// contact law's.
+/// Per ball, its first collision with a foot: the speed of the foot's
+/// contact point relative to the ball at the impact (the foot's own speed
+/// there when the ball is at rest), the ball's speed after it, the
+/// restitution measured and the contact law's.
 fn ball_figures(table: &Table, hits: &[Collision], time: &[f64], f: &mut Map<String, Value>) {
     let mut done: Vec<String> = vec![];
-    for c in hits {
+    // a graze (approach slower than 1 cm/s) is not the kick
+    for c in hits.iter().filter(|c| c.approach > 0.01) {
         let Some((ball, foot)) = FEET
             .iter()
             .find_map(|foot| c.contact.strip_suffix(&format!("_{foot}")).map(|b| (b.to_string(), foot.to_string())))

@@ -147,7 +147,11 @@ pub fn lines(checked: &[Checked]) -> String {
             (None, Some(b)) => format!("≤ {}", bound(b)),
             (None, None) => String::new(),
         };
-        let value = number(c.value);
+        let value = if c.value.is_nan() {
+            format!("nothing (no column or numeric key figure `{}`)", c.spec.column)
+        } else {
+            number(c.value)
+        };
         let during = c.spec.during.as_deref().map_or(String::new(), |d| format!(" in {d}"));
         s.push_str(&format!(
             "  [{}] {}: {} of {}{during} = {value} ({bounds})\n",

@@ -80,7 +80,8 @@ class Model:
         """Eq 12: τ = H a + h − Σ J_iᵀ φ_i, shape (nv,); reactions maps a chain name to
         (force N, moment N·m about the end segment's mass centre), world axes, each (3,)."""
     def rnea_batch(self, q: Matrix, v: Matrix, a: Matrix) -> Matrix:
-        """τ for every sample: q (T, nq), v and a (T, nv) → (T, nv); no GIL."""
+        """τ for every sample: q (T, nq), v and a (T, nv) → (T, nv); no GIL (the inputs are read
+        in place: do not write to them from another thread during the call)."""
     def nle_batch(self, q: Matrix, v: Matrix) -> Matrix:
         """h for every sample: q (T, nq), v (T, nv) → (T, nv); no GIL."""
     def aba_batch(self, q: Matrix, v: Matrix, tau: Matrix) -> Matrix:

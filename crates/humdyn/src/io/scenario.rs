@@ -629,7 +629,12 @@ fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contact
     let sites: Vec<&str> = e.sites.iter().map(String::as_str).collect();
     env.add_site_contacts(model, &sites, ground, law, None).map_err(|err| bad("environment.sites", err.to_string()))?;
     if e.segments {
-        env.add_shape_contacts(model, ground, law, &[]);
+        // the segments' shapes (a ball's and a bed's surfaces have their own contacts)
+        let carried: Vec<usize> = (0..e.ball.len())
+            .filter_map(|k| model.body_index(&ball_name(&e.ball[k], k)))
+            .chain(e.trampoline.as_ref().and_then(|_| model.body_index("bed")))
+            .collect();
+        env.add_shape_contacts(model, ground, law, &carried);
     }
     for (k, b) in e.ball.iter().enumerate() {
         let name = ball_name(b, k);
@@ -653,7 +658,7 @@ fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contact
         });
         for foot in ["foot_r", "foot_l"] {
             let Some(fb) = model.body_index(foot) else { continue };
-            for s in model.shapes().iter().filter(|s| s.body == fb) {
+            for (n, s) in model.shapes().iter().filter(|s| s.body == fb).enumerate() {
                 let shape = match s.geometry {
                     crate::model::Geometry::Ellipsoid { semi_axes } => {
                         crate::contact::ContactShape::Ellipsoid { semi_axes }
@@ -662,7 +667,8 @@ fn environment(model: &Model, e: &EnvironmentSpec, q0: &[f64]) -> Result<Contact
                     crate::model::Geometry::Box { .. } => continue,
                 };
                 env.add_contact(crate::contact::Contact {
-                    name: format!("{name}_{foot}"),
+                    // one contact per shape of the foot (the human's foot has one)
+                    name: if n == 0 { format!("{name}_{foot}") } else { format!("{name}_{foot}_{n}") },
                     body: fb,
                     placement: s.placement,
                     shape,
@@ -854,11 +860,25 @@ impl Scenario {
                 .build()
                 .map_err(|e| bad("environment.ball", format!("the ball cannot join the model: {e}")))?;
         }
-        let (q0, mut v0) = initial(&model, &spec.initial)?;
+        if !balls.is_empty() && spec.initial.random_seed.is_some() {
+            return Err(bad(
+                "initial.random_seed",
+                "draws every coordinate, a ball's too: give the body's pose and the balls' positions instead",
+            )
+            .into());
+        }
+        let (mut q0, mut v0) = initial(&model, &spec.initial)?;
         for (k, b) in balls.iter().enumerate() {
-            // the ball starts unturned: its body axes are the world's
-            let iv = model.body_index(&ball_name(b, k)).map_or(0, |i| model.idx_v(i));
-            v0[iv + 3..iv + 6].copy_from_slice(&b.velocity.unwrap_or([0.0; 3]));
+            let body = model.body_index(&ball_name(b, k)).unwrap_or(0);
+            let (iq, iv) = (model.idx_q(body), model.idx_v(body));
+            // where the file puts it, unturned (its body axes the world's),
+            // unless `initial.q` gives every coordinate itself
+            if spec.initial.q.is_none() {
+                q0[iq..iq + 7].copy_from_slice(&[b.position[0], b.position[1], b.position[2], 1.0, 0.0, 0.0, 0.0]);
+            }
+            if let Some(velocity) = b.velocity {
+                v0[iv + 3..iv + 6].copy_from_slice(&velocity);
+            }
         }
         let settings = settings(&spec.simulation)?;
         let f = &spec.forces;
@@ -927,6 +947,13 @@ impl Scenario {
         let motion = spec.motion.as_ref().map(|m| prescribed(&model, m)).transpose()?;
         for (k, c) in spec.check.iter().enumerate() {
             const STATS: [&str; 7] = ["min", "max", "mean", "range", "final", "minima_per_cycle", "value"];
+            if c.during.is_some() && c.statistic == "value" {
+                return Err(bad(
+                    &format!("check[{k}].during"),
+                    "selects samples of a column; a key figure (statistic = \"value\") has none",
+                )
+                .into());
+            }
             if let Some(d) = c.during.as_deref().filter(|d| !["flight", "contact"].contains(d)) {
                 return Err(
                     bad(&format!("check[{k}].during"), format!("\"{d}\", expected \"flight\" or \"contact\"")).into()
@@ -1233,6 +1260,16 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::
                 .map_err(|e| bad("actuation.reference", e.to_string()))?
         }
     };
+    if a.residuals.is_none()
+        && let Some(n) = a.reference.as_ref().and_then(|r| r.coordinates.keys().find(|n| n.starts_with("root_")))
+    {
+        return Err(bad(
+            "actuation.reference.coordinates",
+            format!(
+                "`{n}`: the root is followed by residual actuators only (give `residuals`), its joints drive the rest"
+            ),
+        ));
+    }
     let max = a.max_torque.unwrap_or(f64::INFINITY);
     let mut t = Tracking::new(model, reference, law, max).map_err(|e| bad("actuation.max_torque", e.to_string()))?;
     for (joint, &m) in &a.joint_max_torque {
@@ -1407,6 +1444,22 @@ mod tests {
                 "[[check]]\nname = \"x\"\ncolumn = \"com_z\"\nstatistic = \"max\"\nduring = \"night\"\nmax = 1.0\n",
                 "check[0].during",
             ),
+            (
+                "[[check]]\nname = \"x\"\ncolumn = \"flight_phases\"\nstatistic = \"value\"\nduring = \"flight\"\nmax = 1.0\n",
+                "check[0].during",
+            ),
+            (
+                "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\n[actuation.reference]\ntimes = [0.0, 1.0]\ncoordinates = { root_x = [0.0, 1.0] }\n",
+                "actuation.reference.coordinates",
+            ),
+            (
+                "[actuation]\nlaw = \"pd\"\nstiffness = 1.0\ndamping = 1.0\njoint_max_torque = { root = 3.0 }\n",
+                "actuation.joint_max_torque",
+            ),
+            (
+                "[initial]\nrandom_seed = 3\n[environment]\n[[environment.ball]]\nmass = 0.4\nradius = 0.1\nposition = [0.0, 0.0, 0.1]\n",
+                "initial.random_seed",
+            ),
         ];
         for (tail, key) in extra {
             let text = format!("{h}{tail}");
@@ -1426,6 +1479,21 @@ mod tests {
                 other => panic!("{text}: {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn balls_start_where_the_file_puts_them_with_one_ground_contact() {
+        let text = "[body]\nhuman = { height = 1.7, mass = 70.0, sex = \"male\" }\n[initial]\nq = QS\n[environment]\nsegments = true\n[[environment.ball]]\nmass = 0.4\nradius = 0.1\nposition = [1.0, 2.0, 0.5]\nvelocity = [3.0, 0.0, 0.0]\n";
+        // from the pose (no q): the file's position
+        let from_pose = text.replace("[initial]\nq = QS\n", "");
+        let s = Scenario::from_spec(&parse(&from_pose).unwrap(), Path::new(".")).unwrap();
+        let b = s.model.body_index("ball").unwrap();
+        let (iq, iv) = (s.model.idx_q(b), s.model.idx_v(b));
+        assert_eq!(&s.q0[iq..iq + 7], &[1.0, 2.0, 0.5, 1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(&s.v0[iv + 3..iv + 6], &[3.0, 0.0, 0.0]);
+        let env = s.forces.contacts.as_ref().unwrap().environment();
+        let on_ground: Vec<&str> = env.contacts.iter().filter(|c| c.body == b).map(|c| c.name.as_str()).collect();
+        assert_eq!(on_ground, ["ball"], "one ground contact for the ball, not a segment's too");
     }
 
     #[test]

@@ -85,11 +85,12 @@ impl Actuation {
         }
     }
 
-    /// Times at which the forces' derivative jumps (a table's rows): the
-    /// integrators step onto them rather than across.
+    /// Times at which the forces' derivative jumps (a table's rows, a held
+    /// reference's ends): the integrators step onto them rather than across.
     pub fn breakpoints(&self) -> &[f64] {
         match self {
             Actuation::Table(t) => &t.times,
+            Actuation::Tracking(c) => c.reference_ends(),
             _ => &[],
         }
     }

@@ -28,7 +28,8 @@ pub struct Collision {
     pub velocity_in: Vector3<f64>,
     /// ... and at opening.
     pub velocity_out: Vector3<f64>,
-    /// `separation / approach`.
+    /// `separation / approach` (NaN for a contact that closed without
+    /// approaching).
     pub restitution: f64,
     /// The contact law's restitution at this approach speed (compliant
     /// contacts; NaN for rigid ones, whose impacts are recorded apart).
@@ -58,7 +59,8 @@ pub fn collisions(events: &[ContactEvent], env: &Environment) -> Vec<Collision> 
                         separation: e.normal_velocity,
                         velocity_in: start.velocity,
                         velocity_out: e.velocity,
-                        restitution: e.normal_velocity / approach,
+                        // a graze that never approached has no ratio
+                        restitution: if approach > 0.0 { e.normal_velocity / approach } else { f64::NAN },
                         law_restitution: law
                             .filter(|_| approach > 0.0)
                             .map_or(f64::NAN, |l| l.rebound_speed(approach) / approach),

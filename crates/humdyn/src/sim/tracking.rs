@@ -4,9 +4,10 @@
 //!
 //! **Reference.** Key frames of named coordinates ([`KeyFrameMotion`]) on
 //! top of the initial configuration `q₀`: every coordinate the frames do
-//! not name keeps its initial value at zero rate. Scalar coordinates
-//! (Euler angles, revolute and prismatic joints) and the free root's
-//! position `root_x|y|z` can be named. A periodic reference repeats; one
+//! not name keeps its initial value at zero rate. Joint angles (Euler
+//! angles, revolute joints) and the free root's position `root_x|y|z` (for
+//! the residual actuators and the computed-torque root acceleration) can
+//! be named. A periodic reference repeats; one
 //! that is not holds its first and last frames beyond its ends. A
 //! coordinate may also advance at a constant rate on top of its frames
 //! (a running pelvis moving forward at 3.5 m/s).
@@ -66,6 +67,8 @@ pub struct Reference {
     q0: Vec<f64>,
     /// Work space: the frames' values, rates and accelerations.
     work: [Vec<f64>; 3],
+    /// A held reference's first and last frame times (none when periodic).
+    ends: Vec<f64>,
 }
 
 /// Why a reference or controller cannot be built.
@@ -73,9 +76,12 @@ pub struct Reference {
 pub enum TrackingError {
     /// A key-frame coordinate the controller cannot follow.
     #[error(
-        "`{0}` cannot be followed: name a scalar coordinate (an Euler angle, a revolute or prismatic joint) or root_x, root_y, root_z"
+        "`{0}` cannot be followed: name a joint angle (an Euler angle, a revolute joint) or root_x, root_y, root_z (with residual actuators)"
     )]
     Coordinate(String),
+    /// An advancing coordinate without key frames.
+    #[error("`{0}` advances on top of its key frames: give it key frames too")]
+    Advance(String),
     /// A coordinate that is not the model's.
     #[error("`{0}` is not a coordinate of the model")]
     Unknown(String),
@@ -97,7 +103,7 @@ pub enum TrackingError {
 impl Reference {
     /// Holds the configuration `q0` (nq).
     pub fn hold(q0: Vec<f64>) -> Self {
-        Reference { motion: None, q_index: vec![], advance: vec![], q0, work: [vec![], vec![], vec![]] }
+        Reference { motion: None, q_index: vec![], advance: vec![], q0, work: [vec![], vec![], vec![]], ends: vec![] }
     }
 
     /// Follows `motion` (its names: coordinates of `model`, [`Model::q_names`])
@@ -117,7 +123,7 @@ impl Reference {
         let mut rates = vec![0.0; q_index.len()];
         for (n, rate) in advance {
             let Some(k) = motion.index(n) else {
-                return Err(TrackingError::Unknown(format!("{n} (an advancing coordinate must have key frames)")));
+                return Err(TrackingError::Advance(n.clone()));
             };
             if !rate.is_finite() {
                 return Err(TrackingError::Parameter {
@@ -129,12 +135,18 @@ impl Reference {
             rates[k] = *rate;
         }
         let n = q_index.len();
+        let ends = if motion.is_periodic() {
+            vec![]
+        } else {
+            vec![motion.start_time(), motion.start_time() + motion.duration()]
+        };
         Ok(Reference {
             motion: Some(motion),
             q_index,
             advance: rates,
             q0,
             work: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            ends,
         })
     }
 
@@ -168,11 +180,11 @@ fn followable(model: &Model, names: &[String], name: &str) -> Result<usize, Trac
     let body = joint_of(model, iq);
     let kind = model.joint(body).kind();
     let root_position = matches!(kind, JointType::Free) && body == 1 && iq - model.idx_q(body) < 3;
-    if root_position || (kind.nq() == kind.nv() && !matches!(kind, JointType::Spring6 | JointType::Free)) {
-        Ok(iq)
-    } else {
-        Err(TrackingError::Coordinate(name.to_string()))
-    }
+    // the driven coordinates (see `driven_joints`): angles of joints with
+    // as many coordinates as rates
+    let angle = kind.nq() == kind.nv()
+        && !matches!(kind, JointType::Spring6 | JointType::Free | JointType::Fixed | JointType::Prismatic { .. });
+    if root_position || angle { Ok(iq) } else { Err(TrackingError::Coordinate(name.to_string())) }
 }
 
 /// The body whose joint holds configuration coordinate `iq`.
@@ -194,7 +206,7 @@ fn velocity_index(model: &Model, iq: usize) -> usize {
 pub enum TrackingLaw {
     /// `τ = K e + D ė`.
     Pd {
-        /// Stiffness `K`, N·m/rad (N/m for prismatic joints).
+        /// Stiffness `K`, N·m/rad.
         stiffness: f64,
         /// Damping `D`, N·m·s/rad.
         damping: f64,
@@ -339,11 +351,25 @@ impl Tracking {
     /// Sets the torque limit of the actuated coordinates of the joint of
     /// `body` (N·m).
     pub fn limit_joint(&mut self, model: &Model, body: usize, max_torque: f64) -> Result<(), TrackingError> {
+        if body == 0 || body >= model.nbodies() || self.max_torque.len() != model.nv() {
+            return Err(TrackingError::Parameter {
+                name: "the body of a joint torque limit".into(),
+                value: body as f64,
+                expected: "a body of the model the controller was made for",
+            });
+        }
+        let iv = model.idx_v(body);
+        if !self.actuated.iter().any(|k| (iv..iv + model.joint(body).kind().nv()).contains(k)) {
+            return Err(TrackingError::Parameter {
+                name: format!("max_torque of {}", model.joint(body).name()),
+                value: max_torque,
+                expected: "a limit on a driven joint (this joint has no driven coordinates)",
+            });
+        }
         if max_torque.is_nan() || max_torque <= 0.0 {
             let name = format!("max_torque of {}", model.joint(body).name());
             return Err(TrackingError::Parameter { name, value: max_torque, expected: "a positive torque in N·m" });
         }
-        let iv = model.idx_v(body);
         let nv = model.joint(body).kind().nv();
         for k in iv..iv + nv {
             self.max_torque[k] = max_torque;
@@ -385,6 +411,12 @@ impl Tracking {
     pub fn reference_at(&mut self, model: &Model, t: f64, q: &mut [f64]) {
         let Tracking { reference, vr, ar, .. } = self;
         reference.eval(model, t, q, vr, ar);
+    }
+
+    /// A reference that holds its ends: its first and last frame times,
+    /// where the reference's rate and acceleration jump (breakpoints).
+    pub fn reference_ends(&self) -> &[f64] {
+        &self.reference.ends
     }
 
     /// Whether each joint's torque depends on that joint's state alone
@@ -443,10 +475,12 @@ impl Tracking {
     /// `τ_a` of the computed-torque law from the wanted accelerations of
     /// the actuated rows (in `want`), clamped, added into `tau`.
     fn computed_torque(&mut self, model: &Model, q: &[f64], v: &[f64], tau: &mut [f64]) {
-        // b = RNEA(q, v, 0): bias forces and gravity
-        let Ok(b) = nle(model, &mut self.data, q, v) else { return };
+        // b = RNEA(q, v, 0): bias forces and gravity; a failure leaves NaN
+        // torques, which the force model refuses with the coordinate named
+        let fail = |tau: &mut [f64], act: &[usize]| act.iter().for_each(|&k| tau[k] = f64::NAN);
+        let Ok(b) = nle(model, &mut self.data, q, v) else { return fail(tau, &self.actuated) };
         self.vr.copy_from_slice(b.as_slice());
-        let Ok(h) = crba(model, &mut self.data, q) else { return };
+        let Ok(h) = crba(model, &mut self.data, q) else { return fail(tau, &self.actuated) };
         let (act, un) = (&self.actuated, &self.unactuated);
         // a_u = H_uu⁻¹ (τ_o,u − b_u − H_ua a_a*)
         for (i, &ui) in un.iter().enumerate() {
@@ -460,7 +494,7 @@ impl Tracking {
             }
         }
         if !self.huu.factor() {
-            return;
+            return fail(tau, act);
         }
         self.huu.solve(&mut self.ar[..un.len()]);
         for (i, &ui) in un.iter().enumerate() {
