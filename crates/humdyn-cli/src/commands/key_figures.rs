@@ -18,14 +18,23 @@ const IMPACT_WINDOW: f64 = 0.05;
 /// The feet's contact groups.
 const FEET: [&str; 2] = ["foot_r", "foot_l"];
 
+/// The feet's contacts (groups `foot_r`, `foot_l`) of `env`.
+fn foot_contacts(env: &Environment) -> Vec<usize> {
+    (0..env.contacts.len()).filter(|&k| env.contacts[k].group.as_deref().is_some_and(|g| FEET.contains(&g))).collect()
+}
+
+/// The feet's contact status columns (`contact_<name>`) of a run in `env`,
+/// for [`super::outcome::in_flight`].
+pub fn foot_status_columns(env: Option<&Environment>) -> Vec<String> {
+    env.map_or(vec![], |e| foot_contacts(e).iter().map(|&k| format!("contact_{}", e.contacts[k].name)).collect())
+}
+
 /// Flight phases `(take-off, touchdown)` from the contact events of the
 /// feet (intervals with every foot contact open; one still open at the end
 /// of the run ends there, `touchdown = None`); `table`'s first row gives the
 /// contacts' states at the start.
 fn flights(table: &Table, events: &[ContactEvent], env: &Environment, t0: f64) -> Vec<(f64, Option<f64>)> {
-    let feet: Vec<usize> = (0..env.contacts.len())
-        .filter(|&k| env.contacts[k].group.as_deref().is_some_and(|g| FEET.contains(&g)))
-        .collect();
+    let feet = foot_contacts(env);
     if feet.is_empty() {
         return vec![];
     }

@@ -83,28 +83,31 @@ fn statistic(name: &str, x: &[f64], cycles: Option<f64>) -> f64 {
     }
 }
 
-/// Whether each sample is in flight: every foot contact (`contact_heel_r`
-/// ..., the `_r`/`_l` contacts of the feet) open.
-fn in_flight(table: &Table) -> Vec<bool> {
-    let feet: Vec<Vec<f64>> = ["heel", "met1", "met5", "toe"]
-        .iter()
-        .flat_map(|p| ["r", "l"].map(|s| format!("contact_{p}_{s}")))
-        .filter_map(|c| table.column(&c))
-        .collect();
+/// Whether each sample is in flight: every one of the feet's contact
+/// status columns `feet` (`contact_heel_r` ... of a forward run,
+/// `contact_foot_r|l` of a prescribed motion) reads 0; never without them.
+pub fn in_flight(table: &Table, feet: &[String]) -> Vec<bool> {
+    let feet: Vec<Vec<f64>> = feet.iter().filter_map(|c| table.column(c)).collect();
     (0..table.rows.len()).map(|r| !feet.is_empty() && feet.iter().all(|c| c[r] == 0.0)).collect()
 }
 
 /// Evaluates every check on `table` and the key figures `figures`
 /// (`cycles`: a cyclic motion's number of cycles, for the per-cycle
 /// statistics; `None` for a run that is not cyclic, whose
-/// `minima_per_cycle` counts the lows of the whole run).
-pub fn check(table: &Table, figures: &Map<String, Value>, checks: &[CheckSpec], cycles: Option<f64>) -> Vec<Checked> {
-    let flight = in_flight(table);
+/// `minima_per_cycle` counts the lows of the whole run; `flight`: per
+/// sample whether it is in flight, [`in_flight`]).
+pub fn check(
+    table: &Table,
+    figures: &Map<String, Value>,
+    checks: &[CheckSpec],
+    cycles: Option<f64>,
+    flight: &[bool],
+) -> Vec<Checked> {
     checks
         .iter()
         .map(|c| {
             let column = table.column(&c.column).map(|x| match c.during.as_deref() {
-                Some(d) => x.iter().zip(&flight).filter(|(_, f)| **f == (d == "flight")).map(|(v, _)| *v).collect(),
+                Some(d) => x.iter().zip(flight).filter(|(_, f)| **f == (d == "flight")).map(|(v, _)| *v).collect(),
                 None => x,
             });
             let value = match (column, figures.get(&c.column).and_then(Value::as_f64)) {

@@ -147,11 +147,13 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
         "root_residual_force_rms_n": sol.residuals.force_rms,
         "root_residual_moment_rms_nm": sol.residuals.moment_rms,
     });
+    let feet = ["contact_foot_r", "contact_foot_l"].map(String::from);
     let checked = outcome::check(
         &ts,
         figures.as_object().unwrap_or(&serde_json::Map::new()),
         &scenario.checks,
         Some(motion.cycles),
+        &outcome::in_flight(&ts, &feet),
     );
     let summary = json!({
         "scenario": source,

@@ -162,7 +162,8 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     }
     let samples = humdyn::io::sto::Table::new("", outcome.recording.columns().to_vec(), rows.clone());
     let figures = super::key_figures::key_figures(&samples, &outcome.contact_events, env.as_ref(), weight);
-    let checked = super::outcome::check(&samples, &figures, &checks, None);
+    let flight = super::outcome::in_flight(&samples, &super::key_figures::foot_status_columns(env.as_ref()));
+    let checked = super::outcome::check(&samples, &figures, &checks, None, &flight);
     let stats_value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats)?)?;
     let summary = serde_json::json!({
         "scenario": args.scenario.display().to_string(),

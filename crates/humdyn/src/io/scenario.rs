@@ -1192,7 +1192,7 @@ fn key_frames(
                 format!("\"{name}\" has {} values for {} times", values.len(), times.len()),
             ));
         }
-        let body = (1..model.nbodies()).rev().find(|&b| model.idx_q(b) <= i).unwrap_or(1);
+        let body = model.body_of_q(i).unwrap_or(1);
         use crate::model::JointType;
         let translation = match model.joint(body).kind() {
             JointType::Prismatic { .. } => true,
@@ -1260,16 +1260,6 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::
                 .map_err(|e| bad("actuation.reference", e.to_string()))?
         }
     };
-    if a.residuals.is_none()
-        && let Some(n) = a.reference.as_ref().and_then(|r| r.coordinates.keys().find(|n| n.starts_with("root_")))
-    {
-        return Err(bad(
-            "actuation.reference.coordinates",
-            format!(
-                "`{n}`: the root is followed by residual actuators only (give `residuals`), its joints drive the rest"
-            ),
-        ));
-    }
     let max = a.max_torque.unwrap_or(f64::INFINITY);
     let mut t = Tracking::new(model, reference, law, max).map_err(|e| bad("actuation.max_torque", e.to_string()))?;
     for (joint, &m) in &a.joint_max_torque {
@@ -1278,10 +1268,19 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::
             .ok_or_else(|| bad("actuation.joint_max_torque", format!("`{joint}` is not a joint of the model")))?;
         t.limit_joint(model, body, m).map_err(|e| bad("actuation.joint_max_torque", e.to_string()))?;
     }
-    if let Some(r) = a.residuals {
-        t = t
-            .with_residuals(model, Residuals { stiffness: r.stiffness, damping: r.damping })
-            .map_err(|e| bad("actuation.residuals", e.to_string()))?;
+    match a.residuals {
+        Some(r) => {
+            t = t
+                .with_residuals(model, Residuals { stiffness: r.stiffness, damping: r.damping })
+                .map_err(|e| bad("actuation.residuals", e.to_string()))?;
+        }
+        None if t.follows_root(model) => {
+            return Err(bad(
+                "actuation.reference.coordinates",
+                "the root's position is followed by residual actuators only (give `residuals`); the joints drive the rest",
+            ));
+        }
+        None => {}
     }
     Ok(t)
 }

@@ -165,6 +165,12 @@ impl<S: Real> Model<S> {
         self.idx_q[body]
     }
 
+    /// The body whose joint holds configuration coordinate `iq` (`None`
+    /// beyond nq).
+    pub fn body_of_q(&self, iq: usize) -> Option<usize> {
+        (iq < self.nq).then(|| (1..self.nbodies()).rev().find(|&b| self.idx_q[b] <= iq).unwrap_or(1))
+    }
+
     /// First velocity index of body `i`'s joint.
     pub fn idx_v(&self, body: usize) -> usize {
         self.idx_v[body]

@@ -177,7 +177,7 @@ impl Reference {
 /// The configuration index of `name` if the controller can follow it.
 fn followable(model: &Model, names: &[String], name: &str) -> Result<usize, TrackingError> {
     let iq = names.iter().position(|n| n == name).ok_or_else(|| TrackingError::Unknown(name.to_string()))?;
-    let body = joint_of(model, iq);
+    let body = model.body_of_q(iq).unwrap_or(1);
     let kind = model.joint(body).kind();
     let root_position = matches!(kind, JointType::Free) && body == 1 && iq - model.idx_q(body) < 3;
     // the driven coordinates (see `driven_joints`): angles of joints with
@@ -187,16 +187,11 @@ fn followable(model: &Model, names: &[String], name: &str) -> Result<usize, Trac
     if root_position || angle { Ok(iq) } else { Err(TrackingError::Coordinate(name.to_string())) }
 }
 
-/// The body whose joint holds configuration coordinate `iq`.
-fn joint_of(model: &Model, iq: usize) -> usize {
-    (1..model.nbodies()).rev().find(|&b| model.idx_q(b) <= iq).unwrap_or(1)
-}
-
 /// The velocity index paired with configuration index `iq` of a scalar
 /// coordinate; for the root's `x|y|z`, the slot the reference uses for
 /// its world-frame rate (the joint's linear entries, 3–5).
 fn velocity_index(model: &Model, iq: usize) -> usize {
-    let b = joint_of(model, iq);
+    let b = model.body_of_q(iq).unwrap_or(1);
     let off = iq - model.idx_q(b);
     if matches!(model.joint(b).kind(), JointType::Free) { model.idx_v(b) + 3 + off } else { model.idx_v(b) + off }
 }
@@ -423,6 +418,15 @@ impl Tracking {
     /// (the PD law; the computed-torque law couples them all).
     pub fn is_local(&self) -> bool {
         matches!(self.law, TrackingLaw::Pd { .. })
+    }
+
+    /// Whether the reference names the free root's position (followed by
+    /// residual actuators only).
+    pub fn follows_root(&self, model: &Model) -> bool {
+        self.reference
+            .q_index
+            .iter()
+            .any(|&iq| model.body_of_q(iq) == Some(1) && matches!(model.joint(1).kind(), JointType::Free))
     }
 
     /// Whether residual actuators are on.
