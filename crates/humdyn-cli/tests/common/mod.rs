@@ -36,3 +36,18 @@ pub fn tmp(name: &str) -> PathBuf {
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
+
+/// The shared walking trial's folder (`$HUMDYN_DATA/opensim-gait10dof`,
+/// else `../shared/data/opensim-gait10dof` beside the repository), `None`
+/// when it is absent. Under CI (`CI` set), where the data are present by
+/// contract, a missing folder fails the test instead.
+pub fn data_dir() -> Option<PathBuf> {
+    let base = std::env::var_os("HUMDYN_DATA").map(PathBuf::from).unwrap_or_else(|| repo().join("../shared/data"));
+    let d = base.join("opensim-gait10dof");
+    if d.join("subject01.osim").exists() {
+        return Some(d.canonicalize().unwrap_or(d));
+    }
+    assert!(std::env::var_os("CI").is_none(), "the walking trial is not at {} (CI has it by contract)", d.display());
+    eprintln!("SKIPPED: the walking trial is not at {} (set HUMDYN_DATA)", d.display());
+    None
+}
