@@ -5,7 +5,7 @@
 //! ([`algorithms`]: kinematics, RNEA, CRBA, ABA, Jacobians, centroidal
 //! quantities, energies, the chain model of paper 000 eq 12), the human
 //! body ([`human`]), contacts ([`contact`]), integrators ([`integrate`]),
-//! simulation in reduced and body coordinates ([`sim`], [`maximal`]),
+//! simulation in reduced and body coordinates ([`sim`], [`sim::body`]),
 //! prescribed and recorded motion ([`motion`]), inverse dynamics of trials
 //! ([`inverse`]), and files ([`io`]: URDF, OpenSim, BVH, TRC, the model and
 //! scenario files).
@@ -40,7 +40,6 @@ pub mod human;
 pub mod integrate;
 pub mod inverse;
 pub mod io;
-pub mod maximal;
 pub mod model;
 pub mod motion;
 mod scalar;

@@ -645,7 +645,7 @@ fn readers_survive_every_prefix_and_mutation() {
         let i = rng.random_range(0..b.len());
         b[i] = b"\t\n\r 0.9-xNaN"[rng.random_range(0..12)];
         if let Ok(s) = std::str::from_utf8(&b) {
-            let _ = trc::parse_str(s, "mutated.trc").map(|t| t.mean_position("A"));
+            let _ = trc::parse_str(s, "mutated.trc").map(|t| t.markers.mean_position("A"));
         }
     }
 }
@@ -668,23 +668,23 @@ fn trc_reads_missing_markers_trailing_tabs_crlf_and_short_headers() {
                 2\t0.02\t3\t2\t1\t\t\t\t\r\n\
                 3\t0.04\t2\t2\t2\tNaN\tNaN\tNaN\r\n";
     let t = trc::parse_str(text, "static.trc").unwrap();
-    assert_eq!(t.marker_names, vec!["A", "B"]);
-    assert_eq!(t.nframes(), 3);
+    assert_eq!(t.markers.names, vec!["A", "B"]);
+    assert_eq!(t.markers.nframes(), 3);
     assert_eq!(t.rate, 50.0);
     assert_eq!(t.units, LengthUnit::Centimetres);
-    assert_eq!(t.times, vec![0.0, 0.02, 0.04]);
-    assert!(t.frames[1][1].iter().all(|v| v.is_nan()) && t.frames[2][1].iter().all(|v| v.is_nan()));
-    assert!((t.mean_position("A").unwrap() - Vector3::new(0.02, 0.02, 0.02)).norm() < 1e-15);
-    assert!((t.mean_position("B").unwrap() - Vector3::new(0.1, 0.2, 0.3)).norm() < 1e-15);
-    assert!(t.mean_position("C").is_none() && t.marker("C").is_none());
+    assert_eq!(t.markers.times, vec![0.0, 0.02, 0.04]);
+    assert!(t.markers.frames[1][1].iter().all(|v| v.is_nan()) && t.markers.frames[2][1].iter().all(|v| v.is_nan()));
+    assert!((t.markers.mean_position("A").unwrap() - Vector3::new(0.02, 0.02, 0.02)).norm() < 1e-15);
+    assert!((t.markers.mean_position("B").unwrap() - Vector3::new(0.1, 0.2, 0.3)).norm() < 1e-15);
+    assert!(t.markers.mean_position("C").is_none() && t.markers.trajectory("C").is_none());
     assert_eq!(t.header.len(), 8);
     assert_eq!(t.header[7], ("OrigNumFrames".to_string(), String::new()));
     // a header line with only the rate and the units' keys filled in
     let short =
         "PathFileType\t4\nDataRate\tUnits\tNumFrames\tNumMarkers\n30\tm\nFrame#\tTime\tA\n\t\tX1\tY1\tZ1\n1 0 1 2 3\n";
     let t = trc::parse_str(short, "short.trc").unwrap();
-    assert_eq!((t.rate, t.units, t.nframes()), (30.0, LengthUnit::Metres, 1));
-    assert_eq!(t.frames[0][0], Vector3::new(1.0, 2.0, 3.0));
+    assert_eq!((t.rate, t.units, t.markers.nframes()), (30.0, LengthUnit::Metres, 1));
+    assert_eq!(t.markers.frames[0][0], Vector3::new(1.0, 2.0, 3.0));
 }
 
 #[test]
@@ -698,31 +698,31 @@ fn trc_reads_the_walking_trial() {
     println!(
         "{}: {} markers, {} frames at {} Hz, {:?}, t = {}..{} s",
         path.display(),
-        t.marker_names.len(),
-        t.nframes(),
+        t.markers.names.len(),
+        t.markers.nframes(),
         t.rate,
         t.units,
-        t.times[0],
-        t.times[t.nframes() - 1]
+        t.markers.times[0],
+        t.markers.times[t.markers.nframes() - 1]
     );
-    assert_eq!(t.marker_names.len(), 41);
-    assert_eq!(t.nframes(), 151, "the header's NumFrames");
+    assert_eq!(t.markers.names.len(), 41);
+    assert_eq!(t.markers.nframes(), 151, "the header's NumFrames");
     assert_eq!(t.rate, 60.0);
     assert_eq!(t.units, LengthUnit::Millimetres);
-    assert_eq!(t.marker_names[0], "R.ASIS");
-    assert_eq!(t.marker_names[40], "Top.Head");
+    assert_eq!(t.markers.names[0], "R.ASIS");
+    assert_eq!(t.markers.names[40], "Top.Head");
     assert_eq!(t.frame_numbers[0], 1.0);
     assert_eq!(t.frame_numbers[150], 151.0);
-    assert!((t.times[150] - 2.5).abs() < 1e-12);
+    assert!((t.markers.times[150] - 2.5).abs() < 1e-12);
     // the first value of the file, 617.247620 mm
-    assert!((t.frames[0][0] - Vector3::new(0.61724762, 1.05527502, 0.17078198)).norm() < 1e-12);
+    assert!((t.markers.frames[0][0] - Vector3::new(0.61724762, 1.05527502, 0.17078198)).norm() < 1e-12);
     // metres: the head's top about 1.7 m above the floor (Y up), the ASIS near 1 m
-    let head = t.mean_position("Top.Head").unwrap();
-    let asis = t.mean_position("R.ASIS").unwrap();
+    let head = t.markers.mean_position("Top.Head").unwrap();
+    let asis = t.markers.mean_position("R.ASIS").unwrap();
     println!("mean Top.Head {head:.3?} m, mean R.ASIS {asis:.3?} m");
     assert!(head.y > 1.5 && head.y < 1.9, "{head:?}");
     assert!(asis.y > 0.8 && asis.y < 1.2, "{asis:?}");
-    let missing = t.frames.iter().flatten().filter(|p| p.x.is_nan()).count();
+    let missing = t.markers.frames.iter().flatten().filter(|p| p.x.is_nan()).count();
     println!("missing marker samples: {missing}");
-    assert_eq!(t.marker("L.ASIS").unwrap().len(), 151);
+    assert_eq!(t.markers.trajectory("L.ASIS").unwrap().len(), 151);
 }

@@ -189,7 +189,7 @@ fn human_scaled_to_the_subjects_segment_lengths_follows_opensim() {
     let mut o = humdyn::human::HumanOptions::new(1.80, 72.6, humdyn::human::Sex::Male);
     o.three_dof = humdyn::human::ThreeDof::Euler;
     o.rigid_spine = true;
-    let (lengths, notes) = humdyn::human::scaling::lengths_from_osim(&subject).expect("lengths");
+    let (lengths, notes) = humdyn::human::scaling::lengths_from_osim(&subject.model).expect("lengths");
     for n in &notes {
         println!("scaling: {n}");
     }

@@ -7,9 +7,7 @@
 // Index loops over knots and coordinates read like the formulas they check.
 #![allow(clippy::needless_range_loop)]
 
-use humdyn::motion::gait::{
-    ANKLE_DORSIFLEXION_LANDMARKS, GAIT_COORDINATES, HIP_FLEXION_LANDMARKS, KNEE_FLEXION_LANDMARKS,
-};
+use humdyn::motion::{ANKLE_DORSIFLEXION_LANDMARKS, GAIT_COORDINATES, HIP_FLEXION_LANDMARKS, KNEE_FLEXION_LANDMARKS};
 use humdyn::motion::{
     CubicEnd, CubicSpline, GaitParameters, GaitPattern, KeyFrameMotion, KeyFrames, MotionError, QuinticSpline,
     butterworth, butterworth_zero_phase, filtfilt, filtfilt_padded, lowpass_iir_opensim, lowpass_iir_opensim_pass,

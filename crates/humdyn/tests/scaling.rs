@@ -11,8 +11,8 @@ use humdyn::human::scaling::{
 use humdyn::human::{
     HumanError, HumanOptions, InertiaModel, SegmentLengths, Sex, ThreeDof, human, standing_stature, table_lengths,
 };
-use humdyn::io::bvh::LengthUnit;
 use humdyn::io::trc::Trc;
+use humdyn::motion::Markers;
 use nalgebra::Vector3;
 use std::path::PathBuf;
 
@@ -246,14 +246,14 @@ const KNEE_SCALE: f64 = 1.14724;
 
 fn subject01_lengths() -> Option<SegmentLengths> {
     let osim = humdyn::io::osim::parse_file(&shared("subject01.osim")?).unwrap();
-    Some(lengths_from_osim(&osim).unwrap().0)
+    Some(lengths_from_osim(&osim.model).unwrap().0)
 }
 
 #[test]
 fn lengths_of_the_subject01_opensim_model() {
     let Some(path) = shared("subject01.osim") else { return };
     let osim = humdyn::io::osim::parse_file(&path).unwrap();
-    let (l, notes) = lengths_from_osim(&osim).unwrap();
+    let (l, notes) = lengths_from_osim(&osim.model).unwrap();
     println!("subject01.osim:");
     for n in &notes {
         println!("  {n}");
@@ -309,7 +309,7 @@ fn walk_trial() -> Option<Trc> {
 fn lengths_of_the_subject01_walking_trial() {
     let Some(trc) = walk_trial() else { return };
     let Some(osim) = subject01_lengths() else { return };
-    let (l, notes) = lengths_from_markers(&trc).unwrap();
+    let (l, notes) = lengths_from_markers(&trc.markers).unwrap();
     println!("subject01_walk.trc (a walking trial, not a static one):");
     for n in &notes {
         println!("  {n}");
@@ -319,7 +319,7 @@ fn lengths_of_the_subject01_walking_trial() {
     assert!(notes.iter().any(|n| n.starts_with("movement trial")));
     assert!(notes.iter().any(|n| n.starts_with("vertical: +y")));
     // the pelvis is rigid: its width from the mean positions is the mean width
-    let mean = |n: &str| trc.mean_position(n).unwrap();
+    let mean = |n: &str| trc.markers.mean_position(n).unwrap();
     let width = (mean("R.ASIS") - mean("L.ASIS")).norm();
     assert!((width - 0.2611).abs() < 1e-3, "ASIS width {width}");
     // ... and the subject's: the .osim's ASIS markers are 0.2622 m apart
@@ -365,7 +365,12 @@ fn compare_side_by_side(a: &SegmentLengths, b: &SegmentLengths, [ha, hb]: [&str;
 
 /// A trial made of the model's own sites (renamed by `rename`) and of
 /// extra points fixed in its bodies, over poses `qs`.
-fn synthetic_trial(m: &Model, qs: &[Vec<f64>], sites: &[(&str, &str)], extra: &[(&str, &str, Vector3<f64>)]) -> Trc {
+fn synthetic_trial(
+    m: &Model,
+    qs: &[Vec<f64>],
+    sites: &[(&str, &str)],
+    extra: &[(&str, &str, Vector3<f64>)],
+) -> Markers {
     let mut names = vec![];
     let mut frames = vec![];
     for (k, q) in qs.iter().enumerate() {
@@ -388,15 +393,7 @@ fn synthetic_trial(m: &Model, qs: &[Vec<f64>], sites: &[(&str, &str)], extra: &[
         frames.push(row);
     }
     let n = frames.len();
-    Trc {
-        rate: 100.0,
-        units: LengthUnit::Metres,
-        marker_names: names,
-        frame_numbers: (1..=n).map(|f| f as f64).collect(),
-        times: (0..n).map(|f| f as f64 / 100.0).collect(),
-        frames,
-        header: vec![],
-    }
+    Markers { names, times: (0..n).map(|f| f as f64 / 100.0).collect(), frames }
 }
 
 #[test]
@@ -632,7 +629,7 @@ fn lengths_of_an_opensim_model_with_arms_and_c7() {
         joints.push(("PinJoint", &n[4], &n[3], &n[5], [0.01, -0.26, 0.0], Some(n[4].as_str())));
     }
     let osim = humdyn::io::osim::parse_str(&osim_text(&joints, &markers)).unwrap();
-    let (l, notes) = lengths_from_osim(&osim).unwrap();
+    let (l, notes) = lengths_from_osim(&osim.model).unwrap();
     for n in &notes {
         println!("  {n}");
     }
@@ -652,6 +649,6 @@ fn lengths_of_an_opensim_model_with_arms_and_c7() {
     markers.clear();
     // no legs at all: an error naming the bodies looked for
     let torso_only = osim_text(&[("WeldJoint", "back", "ground", "torso", [0.0, 1.0, 0.0], None)], &markers);
-    let e = lengths_from_osim(&humdyn::io::osim::parse_str(&torso_only).unwrap()).unwrap_err();
+    let e = lengths_from_osim(&humdyn::io::osim::parse_str(&torso_only).unwrap().model).unwrap_err();
     assert!(e.to_string().contains("femur_r/l"), "{e}");
 }

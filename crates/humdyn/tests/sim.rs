@@ -12,9 +12,9 @@ use common::rng;
 use humdyn::Model;
 use humdyn::algorithms::centroidal_momentum;
 use humdyn::human::{HumanOptions, Sex, human};
-use humdyn::maximal::BodyCoordinates;
 use humdyn::model::random::{all_joint_types, random_tree};
 use humdyn::model::{BodySpec, JointType, ModelBuilder};
+use humdyn::sim::body::BodyCoordinates;
 use humdyn::sim::{
     Actuation, Formulation, IntegratorKind, JointForces, Outcome, Settings, SimError, TorqueTable, simulate,
 };

@@ -111,9 +111,9 @@ fn scaled_human(
                 fit = HumanFit::subject(&imp).with_context(|| {
                     format!("{}: no femur_r/femur_l joints on the pelvis to place the hips", s.display())
                 })?;
-                humdyn::human::scaling::lengths_from_osim(&imp)
+                humdyn::human::scaling::lengths_from_osim(&imp.model)
             }
-            "trc" => humdyn::human::scaling::lengths_from_markers(&humdyn::io::trc::read_file(s)?),
+            "trc" => humdyn::human::scaling::lengths_from_markers(&humdyn::io::trc::read_file(s)?.markers),
             _ => bail!("--scale-to {}: expected an OpenSim model (.osim) or a marker trial (.trc)", s.display()),
         }
         .with_context(|| format!("segment lengths from {}", s.display()))?;

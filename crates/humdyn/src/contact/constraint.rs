@@ -22,7 +22,7 @@
 use super::environment::{Environment, Grip};
 use super::geometry::ContactShape;
 use super::lcp::Block;
-use super::set::ContactStatus;
+use super::status::ContactStatus;
 use crate::Data;
 use crate::algorithms::jacobian::{Reference, point_jacobian_current};
 use crate::model::Model;

@@ -18,55 +18,13 @@ use super::constraint::{RowKind, RowSet, Rows, build};
 use super::environment::Environment;
 use super::geometry::{Touch, touch};
 use super::law::CompliantLaw;
+use super::status::{ContactStatus, StatusChange};
 use crate::Data;
 use crate::algorithms::external::generalized_forces;
 use crate::algorithms::kinematics::{acceleration_step, position_step, velocity_step};
 use crate::model::Model;
 use crate::spatial::{Force, Transform};
 use nalgebra::Vector3;
-
-/// A contact's status: part of the simulated state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ContactStatus {
-    /// Not touching: the chain is open.
-    Open,
-    /// Touching and sticking to `anchor` (surface frame, m).
-    Stick {
-        /// The anchor, in the surface's frame, m.
-        anchor: Vector3<f64>,
-    },
-    /// Touching and slipping, having started in direction `direction`
-    /// (world, unit).
-    Slip {
-        /// The slip direction at its start, world.
-        direction: Vector3<f64>,
-    },
-}
-
-impl ContactStatus {
-    /// 0 open, 1 sticking, 2 slipping (the recorded code).
-    pub fn code(&self) -> u8 {
-        match self {
-            ContactStatus::Open => 0,
-            ContactStatus::Stick { .. } => 1,
-            ContactStatus::Slip { .. } => 2,
-        }
-    }
-
-    /// `open`, `stick` or `slip` (as output files name it).
-    pub fn name(&self) -> &'static str {
-        match self {
-            ContactStatus::Open => "open",
-            ContactStatus::Stick { .. } => "stick",
-            ContactStatus::Slip { .. } => "slip",
-        }
-    }
-
-    /// Whether the contact is closed.
-    pub fn is_closed(&self) -> bool {
-        !matches!(self, ContactStatus::Open)
-    }
-}
 
 /// What a contact transmits at the last evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,17 +35,6 @@ pub struct ContactReaction {
     pub force: Vector3<f64>,
     /// Velocity of the body's point relative to the surface, world, m/s.
     pub velocity: Vector3<f64>,
-}
-
-/// A status change at an event.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StatusChange {
-    /// The contact.
-    pub contact: usize,
-    /// Its status before.
-    pub from: ContactStatus,
-    /// Its status after.
-    pub to: ContactStatus,
 }
 
 /// What a handhold transmits at the last evaluation.

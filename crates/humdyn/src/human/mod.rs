@@ -14,9 +14,10 @@
 //! - `deleva`: the anthropometric tables, as data with their citation;
 //! - `limits`: the joint limits of Tables 2–3 and the elbow;
 //! - `body`: the segments, joints, springs, sites, shapes and pose;
-//! - [`scaling`]: the subject's own segment lengths ([`SegmentLengths`],
-//!   set in [`HumanOptions::lengths`]), taken from an OpenSim model or a
-//!   static marker trial.
+//! - `lengths`: the subject's own segment lengths ([`SegmentLengths`], set
+//!   in [`HumanOptions::lengths`]);
+//! - [`scaling`]: those lengths taken from an OpenSim model or a marker
+//!   trial.
 //!
 //! ```
 //! use humdyn::human::{human, standing_stature, HumanOptions, SegmentLengths, Sex};
@@ -32,11 +33,12 @@
 
 mod body;
 pub mod deleva;
+mod lengths;
 pub mod limits;
 pub mod scaling;
 
 pub use body::{HUMAN_BODIES, human, standing_stature, table_lengths};
-pub use scaling::SegmentLengths;
+pub use lengths::SegmentLengths;
 
 /// The person's sex, which selects de Leva's male or female table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

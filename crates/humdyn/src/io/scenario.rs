@@ -1287,7 +1287,7 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<crate::sim::
 
 /// The prescribed motion of `[motion]` on the human `model`.
 fn prescribed(model: &Model, m: &MotionSpec) -> Result<crate::motion::PrescribedMotion, SpecError> {
-    use crate::motion::prescribed::Source;
+    use crate::motion::Source;
     use crate::motion::{GaitParameters, GaitPattern};
     for j in ["root", "hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"] {
         if model.joint_index(j).is_none() {

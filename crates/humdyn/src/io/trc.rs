@@ -27,6 +27,7 @@
 //! what was found; no input makes the reader panic.
 
 use super::bvh::{LengthUnit, Location};
+use crate::motion::Markers;
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -127,50 +128,14 @@ pub struct Trc {
     pub rate: f64,
     /// The unit the file's coordinates were in (now converted to metres).
     pub units: LengthUnit,
-    /// Marker names, in file order.
-    pub marker_names: Vec<String>,
     /// The `Frame#` column (one per frame).
     pub frame_numbers: Vec<f64>,
-    /// The `Time` column, s (one per frame).
-    pub times: Vec<f64>,
-    /// Marker positions: `frames[f][m]` is marker `m` at frame `f`, m, in
-    /// the file's laboratory frame; all three coordinates NaN when the
-    /// marker is missing in that frame.
-    pub frames: Vec<Vec<Vector3<f64>>>,
+    /// The markers (names in file order, the `Time` column, positions in
+    /// the file's laboratory frame, NaN where missing).
+    pub markers: Markers,
     /// Every header key and its value as written (line 2 and 3), the
     /// `PathFileType` line's cells excluded.
     pub header: Vec<(String, String)>,
-}
-
-impl Trc {
-    /// Number of frames.
-    pub fn nframes(&self) -> usize {
-        self.frames.len()
-    }
-
-    /// The index of a marker (exact name).
-    pub fn marker_index(&self, name: &str) -> Option<usize> {
-        self.marker_names.iter().position(|n| n == name)
-    }
-
-    /// A marker's trajectory (one position per frame, m; NaN where
-    /// missing), or `None` for an unknown name.
-    pub fn marker(&self, name: &str) -> Option<Vec<Vector3<f64>>> {
-        let m = self.marker_index(name)?;
-        Some(self.frames.iter().map(|f| f.get(m).copied().unwrap_or(Vector3::repeat(f64::NAN))).collect())
-    }
-
-    /// A marker's mean position over the frames where it is present (m):
-    /// its place in a static trial. `None` for an unknown name or a marker
-    /// missing in every frame.
-    pub fn mean_position(&self, name: &str) -> Option<Vector3<f64>> {
-        let (sum, n) = self
-            .marker(name)?
-            .into_iter()
-            .filter(|p| p.iter().all(|v| v.is_finite()))
-            .fold((Vector3::zeros(), 0usize), |(s, n), p| (s + p, n + 1));
-        (n > 0).then(|| sum / n as f64)
-    }
 }
 
 /// One cell of a line: its text (trimmed) and its 1-based column.
@@ -402,7 +367,7 @@ pub fn parse_str(text: &str, file: &str) -> Result<Trc, TrcError> {
             found: frames.len(),
         });
     }
-    Ok(Trc { rate, units, marker_names, frame_numbers, times, frames, header })
+    Ok(Trc { rate, units, frame_numbers, markers: Markers { names: marker_names, times, frames }, header })
 }
 
 /// `"A", "B", "C"` for messages.

@@ -2,23 +2,24 @@
 //! filters, joint-space key frames, a parametric gait pattern, motions
 //! placed on the ground, and retargeting of motion capture.
 //!
-//! - [`spline`]: the interpolating cubic spline (natural or periodic) and the
+//! - `spline`: the interpolating cubic spline (natural or periodic) and the
 //!   natural quintic spline (Woltring's GCVSPL of degree 5 without
 //!   smoothing), each with analytic first and second derivatives;
-//! - [`filter`]: digital Butterworth low-pass filters as second-order
+//! - `filter`: digital Butterworth low-pass filters as second-order
 //!   sections, zero-lag forward-backward filtering with odd padding, and the
 //!   pieces of OpenSim's coordinate filtering (`pad_odd`, `min_step`,
 //!   `resample`, `lowpass_iir_opensim`);
-//! - [`keyframes`]: times and per-frame values of named coordinates,
+//! - `keyframes`: times and per-frame values of named coordinates,
 //!   interpolated by one cubic spline per coordinate;
-//! - [`gait`]: a walking cycle of hip, knee and ankle angles from speed,
+//! - `gait`: a walking cycle of hip, knee and ankle angles from speed,
 //!   cadence and step length;
-//! - [`planted`]: a joint-space motion of the human body placed on the
+//! - `planted`: a joint-space motion of the human body placed on the
 //!   ground with its supporting foot planted;
-//! - [`prescribed`]: a scenario's prescribed motion (gait pattern or key
+//! - `prescribed`: a scenario's prescribed motion (gait pattern or key
 //!   frames, pelvis tilt, support phases, cycles);
 //! - [`retarget`]: a BVH motion retargeted onto the human model's
-//!   coordinates.
+//!   coordinates;
+//! - `markers`: marker trajectories, as motion capture records them.
 //!
 //! ```
 //! use humdyn::motion::{KeyFrames, KeyFrameMotion};
@@ -38,22 +39,27 @@
 //! (lengths, finiteness, strictly increasing times) and returns a
 //! [`MotionError`] naming the argument rather than panicking.
 
-pub mod filter;
-pub mod gait;
-pub mod keyframes;
-pub mod planted;
-pub mod prescribed;
+mod filter;
+mod gait;
+mod keyframes;
+mod markers;
+mod planted;
+mod prescribed;
 pub mod retarget;
-pub mod spline;
+mod spline;
 
 pub use filter::{
     Section, SosFilter, butterworth, butterworth_zero_phase, filtfilt, filtfilt_padded, lowpass_iir_opensim,
     lowpass_iir_opensim_pass, min_step, pad_odd, resample,
 };
-pub use gait::{GaitParameters, GaitPattern, GaitTiming};
+pub use gait::{
+    ANKLE_DORSIFLEXION_LANDMARKS, GAIT_COORDINATES, GaitParameters, GaitPattern, GaitTiming, HARMONICS,
+    HIP_FLEXION_LANDMARKS, KNEE_FLEXION_LANDMARKS, REFERENCE_SPEED,
+};
 pub use keyframes::{KeyFrameMotion, KeyFrames};
+pub use markers::Markers;
 pub use planted::{Planted, plant};
-pub use prescribed::PrescribedMotion;
+pub use prescribed::{PrescribedMotion, Source};
 pub use spline::{CubicEnd, CubicSpline, QuinticSpline};
 
 /// Why a spline, filter, key-frame motion or gait pattern could not be made

@@ -23,6 +23,12 @@ pub enum Actuation {
     Function(ActuationFn),
 }
 
+impl From<Tracking> for Actuation {
+    fn from(t: Tracking) -> Self {
+        Actuation::Tracking(Box::new(t))
+    }
+}
+
 impl std::fmt::Debug for Actuation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

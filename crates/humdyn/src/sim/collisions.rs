@@ -7,7 +7,7 @@
 //! [`CompliantLaw::rebound_speed`]: `e = v⁺/v⁻` for a collision of two
 //! bodies under the contact force alone, whatever their masses).
 
-use super::run::ContactEvent;
+use super::events::ContactEvent;
 use crate::contact::{CompliantLaw, Environment};
 use nalgebra::Vector3;
 

@@ -16,21 +16,27 @@
 //! ```
 
 mod actuation;
+pub mod body;
 mod collisions;
 mod constrained;
+mod error;
+mod events;
 mod forces;
 mod recorder;
 mod reduced;
 mod run;
+mod settings;
+mod system;
 mod tracking;
 
 pub use actuation::{Actuation, ActuationFn, TableError, TorqueTable};
 pub use collisions::{Collision, collisions};
+pub use error::{BodyError, SimError};
+pub use events::{ContactEvent, Handled, Impact, ImpulseAt};
 pub use forces::{ForceEvent, JointForces};
 pub use recorder::Recording;
 pub use reduced::ReducedSystem;
-pub use run::{
-    ContactEvent, Formulation, Handled, Impact, ImpulseAt, IntegratorKind, Outcome, Progress, Settings, SimError,
-    Simulated, simulate, simulate_with_stop,
-};
+pub use run::{Outcome, Progress, simulate, simulate_with_stop};
+pub use settings::{Formulation, IntegratorKind, MAX_SAMPLES, Settings};
+pub use system::Simulated;
 pub use tracking::{Reference, Residuals, Tracking, TrackingError, TrackingLaw};

@@ -7,15 +7,17 @@
 //! contact's touchdown is an impact ([`crate::contact::impact`]).
 
 use super::constrained::{Constrained, Unresolved};
+use super::error::SimError;
+use super::events::{Handled, Impact, ImpulseAt};
 use super::forces::JointForces;
-use super::run::{Handled, Impact, ImpulseAt};
+use super::system::Simulated;
 use crate::Data;
 use crate::algorithms::aba;
 use crate::contact::constraint::{RowKind, RowSet};
 use crate::contact::impact::{self, Bounce};
 use crate::contact::lcp::Block;
 use crate::contact::{ContactStatus, StatusChange};
-use crate::integrate::{MechanicalSystem, SystemError};
+use crate::integrate::{EventHit, IntegrateError, MechanicalSystem, SystemError};
 use crate::model::Model;
 
 /// Gauss–Newton iterations of the position projection, at most.
@@ -460,5 +462,41 @@ impl MechanicalSystem for ReducedSystem<'_> {
             let _ = self.solve_reactions(t, q, v);
         }
         self.forces.events(self.model, q, v, g)
+    }
+}
+
+impl Simulated for ReducedSystem<'_> {
+    fn model(&self) -> &Model {
+        ReducedSystem::model(self)
+    }
+    fn forces(&self) -> &JointForces {
+        &self.forces
+    }
+    fn forces_mut(&mut self) -> &mut JointForces {
+        &mut self.forces
+    }
+    fn initial(&mut self, q: &[f64], v: &[f64]) -> Result<Vec<f64>, SimError> {
+        let mut y: Vec<f64> = q.iter().chain(v).copied().collect();
+        let (q, v) = y.split_at_mut(q.len());
+        self.start(q, v).map_err(|e| SimError::Environment(format!("the start state: {}", e.message())))?;
+        Ok(y)
+    }
+    fn reduced(&mut self, y: &[f64], q: &mut [f64], v: &mut [f64]) -> f64 {
+        let nq = q.len();
+        q.copy_from_slice(&y[..nq]);
+        v.copy_from_slice(&y[nq..]);
+        let _ = self.model().normalize(q);
+        self.constraint_residual(q, v)
+    }
+    fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
+        let nq = self.model().nq();
+        let (q, v) = y.split_at_mut(nq);
+        self.handle_event(hit.t, hit.index, hit.direction, q, v).map_err(|e| SimError::Integration {
+            t: hit.t,
+            error: IntegrateError::System { t: hit.t, message: e.message().to_string() },
+        })
+    }
+    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        let _ = ReducedSystem::solve_reactions(self, t, q, v);
     }
 }

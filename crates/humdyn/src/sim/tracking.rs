@@ -45,7 +45,6 @@
 //! orientation). Their size, reported with the results, says how much
 //! outside help the motion needed.
 
-use super::actuation::Actuation;
 use crate::Data;
 use crate::algorithms::{crba, nle};
 use crate::integrate::lu::DenseLu;
@@ -254,7 +253,7 @@ fn driven_joints(model: &Model) -> Vec<Driven> {
     out
 }
 
-/// The tracking controller (an [`Actuation`]): see the module docs.
+/// The tracking controller (an [`Actuation`](super::Actuation)): see the module docs.
 #[derive(Clone, Debug)]
 pub struct Tracking {
     reference: Reference,
@@ -338,7 +337,7 @@ impl Tracking {
     }
 
     /// A PD holding `q_ref` (nq) with stiffness `K` and damping `D`, no
-    /// limits (see [`Actuation::hold_pose`]).
+    /// limits (see [`Actuation::hold_pose`](super::Actuation::hold_pose)).
     pub(crate) fn hold(model: &Model, q_ref: Vec<f64>, stiffness: f64, damping: f64) -> Self {
         Tracking::unchecked(model, Reference::hold(q_ref), TrackingLaw::Pd { stiffness, damping }, f64::INFINITY)
     }
@@ -533,11 +532,5 @@ impl Tracking {
             tau[iv + 3 + k] += fb[k];
         }
         self.residual = [force, moment];
-    }
-}
-
-impl From<Tracking> for Actuation {
-    fn from(t: Tracking) -> Self {
-        Actuation::Tracking(Box::new(t))
     }
 }

@@ -26,6 +26,7 @@ mod force;
 mod inertia;
 mod motion;
 pub mod rotation;
+mod skew;
 mod transform;
 
 pub use articulated::ArticulatedInertia;
@@ -33,14 +34,5 @@ pub use force::Force;
 pub(crate) use inertia::check_physical as inertia_check;
 pub use inertia::{CentralInertia, Inertia, InertiaError};
 pub use motion::Motion;
+pub use skew::skew;
 pub use transform::Transform;
-
-use crate::scalar::Real;
-use nalgebra::{Matrix3, Vector3};
-
-/// The skew-symmetric matrix `[a]×` such that `[a]× b = a × b`.
-#[inline(always)]
-pub fn skew<S: Real>(a: &Vector3<S>) -> Matrix3<S> {
-    let z = S::zero();
-    Matrix3::new(z, -a.z, a.y, a.z, z, -a.x, -a.y, a.x, z)
-}

@@ -4,7 +4,7 @@
 //! Schur complement `G M⁻¹ Gᵀ`, `M` block diagonal), and after every step
 //! a projection onto `Φ = 0` and `Φ_q u = 0` ([`BodyCoordinates::project`]).
 
-use super::BodyCoordinates;
+use super::coordinates::BodyCoordinates;
 use crate::integrate::{MechanicalSystem, SystemError};
 
 /// The index-1 body-coordinate system (a [`MechanicalSystem`]).

@@ -16,7 +16,7 @@
 //! whole-body controller, are outside this pattern; the Newton iteration
 //! then converges more slowly but to the same solution).
 
-use super::BodyCoordinates;
+use super::coordinates::BodyCoordinates;
 use crate::integrate::{DaeSystem, Sparsity, SystemError};
 use nalgebra::Vector3;
 

@@ -1,172 +1,60 @@
-//! Paper 001's body-coordinate formulation: every body has its own six
-//! coordinates — the mass centre `r_i` (world) and Euler angles `p_i` —
-//! the joints are constraint equations `Φ(q) = 0` with Lagrange multipliers
-//! `λ`, and the equations of motion are eqs 9–10:
-//!
-//! ```text
-//! m_i r̈_i + Φ_rᵢᵀ λ = Q_rᵢ
-//! Γ̇_i − ∂T_i/∂p_i + Φ_pᵢᵀ λ = Q_pᵢ,    Γ_i = B_iᵀ J_i B_i ṗ_i     (eq 7)
-//! ```
-//!
-//! with `T_i = ½ ṙᵢᵀ m_i ṙ_i + ½ ωᵢᵀ J_i ω_i`, `ω_i = B_i ṗ_i` (eqs 1, 3; the
-//! printed transpose of eq 3 is a typo) and `J_i` the central inertia in
-//! the body frame. Carrying out the derivative, the rotational equation is
-//! `B_iᵀ (J_i ω̇_i + ω_i × J_i ω_i − n_i) + Φ_pᵢᵀ λ = 0` with
-//! `ω̇_i = B_i p̈_i + Ḃ_i ṗ_i` and `Q_pᵢ = B_iᵀ n_i` (`n_i` the body-frame
-//! moment about the mass centre): Euler's equations seen through `B_iᵀ`.
-//! The tests check this against the literal Lagrange derivative of `T_i`.
-//!
-//! The constraints come from the same [`Model`] as the reduced
-//! formulation ([`constraints`]), the 6-dof spring joints and every other
-//! joint force act as applied wrenches computed from the joint coordinates
-//! the bodies' poses imply (the same [`JointForces`] as the reduced
-//! formulation), and the orientation parameterisation avoids the paper's
-//! singular standing pose ([`orientation`]).
-//!
-//! Two forms are simulated:
-//!
-//! - [`BodyDae`]: the DAE itself for Gear's BDF, stabilised to index 2 by
-//!   Gear, Gupta & Leimkuhler (1985): `q̇ − u + Φ_qᵀ μ = 0`, the dynamics,
-//!   `Φ(q) = 0` and `Φ_q u = 0`, with multipliers `λ` and `μ`;
-//! - [`BodyOde`]: the index-1 form (accelerations and `λ` from the
-//!   acceleration-level constraints `Φ_q q̈ = −γ`) with projection onto
-//!   `Φ = 0` and `Φ_q u = 0` after every step, for the explicit
-//!   integrators.
-//!
-//! `M(q)`, `Φ_q` and `Q` are sparse block structures: `M` is block
-//! diagonal (`diag(m I, Bᵀ J B)` per body, [`BodyCoordinates::mass_block`]),
-//! `Φ_q` has two 6-column blocks per row, the constrained bodies'
-//! ([`BodyCoordinates::constraint_jacobian`]), `Q` six entries per body
-//! ([`BodyCoordinates::generalized_forces`]).
+//! A model in body coordinates (paper 001 eqs 1–10): per body its mass
+//! centre and Euler angles and their rates, the joints as constraint rows,
+//! the block-diagonal mass matrix, the applied forces from the reduced
+//! state the poses imply, the multipliers through the Schur complement,
+//! the projection onto the constraints, and the re-parameterisation
+//! events.
 
-pub mod constraints;
-mod dae;
-mod ode;
-pub mod orientation;
-
-pub use dae::BodyDae;
-pub use ode::BodyOde;
-
-/// The driver's interface for both forms: their states start with `(x, u)`
-/// (six coordinates and six rates per body; the DAE appends `λ`, `μ`, zero
-/// at the start), and `$len` gives a form's state length.
-macro_rules! simulated_body_form {
-    ($form:ident, $len:expr) => {
-        impl crate::sim::Simulated for $form<'_> {
-            fn model(&self) -> &Model {
-                self.body.model
-            }
-
-            fn forces(&self) -> &JointForces {
-                &self.body.forces
-            }
-
-            fn forces_mut(&mut self) -> &mut JointForces {
-                &mut self.body.forces
-            }
-
-            fn initial(&mut self, q: &[f64], v: &[f64]) -> Result<Vec<f64>, crate::sim::SimError> {
-                let n = 6 * self.body.nbodies();
-                let mut y = vec![0.0; $len(&*self)];
-                let (x, rest) = y.split_at_mut(n);
-                self.body.from_reduced(q, v, x, &mut rest[..n])?;
-                Ok(y)
-            }
-
-            fn reduced(&mut self, y: &[f64], q: &mut [f64], v: &mut [f64]) -> f64 {
-                let n = 6 * self.body.nbodies();
-                self.body.to_reduced(&y[..n], &y[n..2 * n], q, v).unwrap_or(f64::NAN)
-            }
-
-            fn event(
-                &mut self,
-                hit: &crate::integrate::EventHit,
-                y: &mut [f64],
-            ) -> Result<crate::sim::Handled, crate::sim::SimError> {
-                let n = 6 * self.body.nbodies();
-                let (x, rest) = y.split_at_mut(n);
-                Ok(self.body.handle_event(hit, x, &mut rest[..n]))
-            }
-        }
-    };
-}
-
-simulated_body_form!(BodyDae, |s: &BodyDae| crate::integrate::DaeSystem::dim(s));
-simulated_body_form!(BodyOde, |s: &BodyOde| 12 * s.body.nbodies());
-
+use super::constraints::{self, JointConstraint, Pose, Row};
+use super::orientation::{EulerRates, REFUSE_BELOW, SWITCH_BELOW, best_sequence, conditioning, euler_rates};
 use crate::Data;
 use crate::algorithms::forward_kinematics_vel;
 use crate::integrate::SystemError;
 use crate::integrate::lu::DenseLu;
 use crate::model::{JointType, Model};
-use crate::sim::{Handled, JointForces};
+use crate::sim::error::BodyError;
+use crate::sim::events::Handled;
+use crate::sim::forces::JointForces;
 use crate::spatial::rotation::EulerSequence;
 use crate::spatial::rotation::exp_so3;
 use crate::spatial::{Motion, Transform};
-use constraints::{JointConstraint, Pose, Row};
 use nalgebra::{Matrix3, Matrix6, Vector3};
-use orientation::{EulerRates, REFUSE_BELOW, SWITCH_BELOW, best_sequence, conditioning, euler_rates};
-
-/// Why a model cannot be simulated in body coordinates.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum BodyError {
-    /// A body without mass or rotational inertia.
-    #[error(
-        "body `{body}` has {problem}: the body-coordinate formulation needs mass and a positive definite inertia on every body (massless links of a URDF are merged only when fixed)"
-    )]
-    Massless {
-        /// The body's name.
-        body: String,
-        /// What it lacks.
-        problem: String,
-    },
-    /// A joint the body-coordinate constraints cannot express.
-    #[error(
-        "joint `{joint}` is a {kind} joint, which the body-coordinate formulation cannot express (its placement is a function of its coordinates): use the reduced formulation"
-    )]
-    Joint {
-        /// The joint's name.
-        joint: String,
-        /// Its type name.
-        kind: &'static str,
-    },
-}
 
 /// A model in body coordinates: per body `(r, p)` and `(ṙ, ṗ)`, its
 /// constraints, and the work buffers of the equations.
 #[derive(Debug)]
 pub struct BodyCoordinates<'m> {
-    model: &'m Model,
+    pub(super) model: &'m Model,
     /// The joint forces (shared with the reduced formulation).
     pub forces: JointForces,
-    mass: Vec<f64>,
-    inertia: Vec<Matrix3<f64>>,
-    inertia_inv: Vec<Matrix3<f64>>,
-    com: Vec<Vector3<f64>>,
-    joints: Vec<JointConstraint>,
-    nrows: usize,
+    pub(super) mass: Vec<f64>,
+    pub(super) inertia: Vec<Matrix3<f64>>,
+    pub(super) inertia_inv: Vec<Matrix3<f64>>,
+    pub(super) com: Vec<Vector3<f64>>,
+    pub(super) joints: Vec<JointConstraint>,
+    pub(super) nrows: usize,
     /// Constraint rows touching each body, with the block (0 parent, 1
     /// child) that holds the body's columns.
-    body_rows: Vec<Vec<(usize, usize)>>,
-    sequences: Vec<EulerSequence>,
-    rates: Vec<EulerRates>,
-    poses: Vec<Pose>,
-    phi: Vec<f64>,
-    gamma: Vec<f64>,
-    g: Vec<Row>,
-    q_ref: Vec<f64>,
-    q: Vec<f64>,
-    v: Vec<f64>,
-    tau: Vec<f64>,
-    force: Vec<Vector3<f64>>,
-    moment: Vec<Vector3<f64>>,
-    data: Data,
-    schur: DenseLu,
-    work: Vec<f64>,
+    pub(super) body_rows: Vec<Vec<(usize, usize)>>,
+    pub(super) sequences: Vec<EulerSequence>,
+    pub(super) rates: Vec<EulerRates>,
+    pub(super) poses: Vec<Pose>,
+    pub(super) phi: Vec<f64>,
+    pub(super) gamma: Vec<f64>,
+    pub(super) g: Vec<Row>,
+    pub(super) q_ref: Vec<f64>,
+    pub(super) q: Vec<f64>,
+    pub(super) v: Vec<f64>,
+    pub(super) tau: Vec<f64>,
+    pub(super) force: Vec<Vector3<f64>>,
+    pub(super) moment: Vec<Vector3<f64>>,
+    pub(super) data: Data,
+    pub(super) schur: DenseLu,
+    pub(super) work: Vec<f64>,
     /// Work buffers of [`Self::project`].
-    p_lambda: Vec<f64>,
-    p_corr: Vec<f64>,
-    p_nu: Vec<f64>,
+    pub(super) p_lambda: Vec<f64>,
+    pub(super) p_corr: Vec<f64>,
+    pub(super) p_nu: Vec<f64>,
 }
 
 impl<'m> BodyCoordinates<'m> {
@@ -293,7 +181,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// Orientations, rates and poses of `(x, u)`; refuses states within
     /// [`REFUSE_BELOW`] of an Euler singularity.
-    fn kinematics(&mut self, x: &[f64], u: &[f64]) -> Result<(), SystemError> {
+    pub(super) fn kinematics(&mut self, x: &[f64], u: &[f64]) -> Result<(), SystemError> {
         for b in 0..self.nbodies() {
             let p = &x[6 * b + 3..6 * b + 6];
             if conditioning(self.sequences[b], p) < REFUSE_BELOW {
@@ -315,13 +203,13 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// The world placement of body slot `b`'s frame.
-    fn placement(&self, b: usize) -> Transform<f64> {
+    pub(super) fn placement(&self, b: usize) -> Transform<f64> {
         let p = &self.poses[b];
         Transform::new(p.rot, p.r - p.rot * self.com[b])
     }
 
     /// The world spatial velocity (at the world origin) of body slot `b`.
-    fn spatial_velocity(&self, b: usize) -> Motion<f64> {
+    pub(super) fn spatial_velocity(&self, b: usize) -> Motion<f64> {
         let p = &self.poses[b];
         let w = p.rot * p.omega;
         Motion::new(w, p.rd - w.cross(&p.r))
@@ -329,7 +217,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// The reduced state `(q, v)` the poses imply, into `self.q`, `self.v`
     /// (angles nearest the last accepted state).
-    fn reduced(&mut self) {
+    pub(super) fn reduced(&mut self) {
         let model = self.model;
         let mut s = [Motion::zero(); 6];
         for b in 0..self.nbodies() {
@@ -357,7 +245,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// Gravity and the joint forces as world forces at the mass centres
     /// and body-frame moments about them, from the joint coordinates.
-    fn applied(&mut self, t: f64) -> Result<(), SystemError> {
+    pub(super) fn applied(&mut self, t: f64) -> Result<(), SystemError> {
         let model = self.model;
         self.forces.evaluate(model, t, &self.q, &self.v, &mut self.tau)?;
         let gravity = *model.gravity();
@@ -404,13 +292,13 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// `Φ`, its ν-Jacobian rows and `γ` at the current poses.
-    fn constraints(&mut self) {
+    pub(super) fn constraints(&mut self) {
         constraints::evaluate(&self.joints, &self.poses, &mut self.phi, &mut self.g, &mut self.gamma);
     }
 
     /// Adds `scale Gᵀ y` (the constraint wrenches of multipliers `y`) per
     /// body into `out` (6 per body: world force, body-frame moment).
-    fn add_gt(&self, y: &[f64], scale: f64, out: &mut [f64]) {
+    pub(super) fn add_gt(&self, y: &[f64], scale: f64, out: &mut [f64]) {
         for (b, rows) in self.body_rows.iter().enumerate() {
             for &(r, side) in rows {
                 for k in 0..6 {
@@ -421,7 +309,7 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// `G ν` for per-body `nu` (6 per body).
-    fn g_times(&self, nu: &[f64], out: &mut [f64]) {
+    pub(super) fn g_times(&self, nu: &[f64], out: &mut [f64]) {
         out.iter_mut().for_each(|x| *x = 0.0);
         for (b, rows) in self.body_rows.iter().enumerate() {
             for &(r, side) in rows {
@@ -431,7 +319,7 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// `M⁻¹` (ν-space: `1/m`, `J⁻¹`) applied to per-body `x` in place.
-    fn minv(&self, x: &mut [f64]) {
+    pub(super) fn minv(&self, x: &mut [f64]) {
         for b in 0..self.nbodies() {
             for k in 0..3 {
                 x[6 * b + k] /= self.mass[b];
@@ -442,7 +330,7 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// Forms and factors `A = G M⁻¹ Gᵀ`.
-    fn factor_schur(&mut self) -> Result<(), SystemError> {
+    pub(super) fn factor_schur(&mut self) -> Result<(), SystemError> {
         let a = &mut self.schur.a;
         a.fill(0.0);
         for (b, rows) in self.body_rows.iter().enumerate() {
@@ -467,7 +355,7 @@ impl<'m> BodyCoordinates<'m> {
     /// Index-1 accelerations: `ν̇` (6 per body: `r̈`, `ω̇`) and `λ` from
     /// `M ν̇ + Gᵀ λ = Q − c`, `G ν̇ = −γ` (needs kinematics, the reduced
     /// state, the applied forces and the constraints).
-    fn accelerations(&mut self, nudot: &mut [f64], lambda: &mut [f64]) -> Result<(), SystemError> {
+    pub(super) fn accelerations(&mut self, nudot: &mut [f64], lambda: &mut [f64]) -> Result<(), SystemError> {
         let n = self.nbodies();
         for b in 0..n {
             let w = self.poses[b].omega;
@@ -493,7 +381,7 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// `u̇ = (r̈, p̈)` from `ν̇`: `p̈ = B⁻¹ (ω̇ − Ḃ ṗ)`.
-    fn rates_from_nudot(&self, nudot: &[f64], udot: &mut [f64]) {
+    pub(super) fn rates_from_nudot(&self, nudot: &[f64], udot: &mut [f64]) {
         for b in 0..self.nbodies() {
             udot[6 * b..6 * b + 3].copy_from_slice(&nudot[6 * b..6 * b + 3]);
             let e = &self.rates[b];
@@ -504,12 +392,12 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// The largest constraint residual `max |Φ|` at the current poses.
-    fn drift(&self) -> f64 {
+    pub(super) fn drift(&self) -> f64 {
         self.phi.iter().fold(0.0, |m, x| m.max(x.abs()))
     }
 
     /// Everything up to the constraints for `(x, u)` at time `t`.
-    fn evaluate(&mut self, t: f64, x: &[f64], u: &[f64]) -> Result<(), SystemError> {
+    pub(super) fn evaluate(&mut self, t: f64, x: &[f64], u: &[f64]) -> Result<(), SystemError> {
         self.kinematics(x, u)?;
         self.reduced();
         self.applied(t)?;
@@ -529,7 +417,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// Takes the current reduced state as the reference for the next
     /// angle unwrapping (after an accepted step).
-    fn accept(&mut self) {
+    pub(super) fn accept(&mut self) {
         self.q_ref.copy_from_slice(&self.q);
     }
 
@@ -593,7 +481,7 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// `p_corr = −M⁻¹ Gᵀ A⁻¹ y` for constraint-space `y` (in `p_lambda`).
-    fn correction(&mut self) -> Result<(), SystemError> {
+    pub(super) fn correction(&mut self) -> Result<(), SystemError> {
         self.factor_schur()?;
         self.schur.solve(&mut self.p_lambda);
         self.p_corr.iter_mut().for_each(|c| *c = 0.0);
@@ -633,7 +521,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// Re-parameterises body slot `b` with its best-conditioned sequence at
     /// its current orientation: new angles into `x`, new rates into `u`.
-    fn reparameterize(&mut self, b: usize, x: &mut [f64], u: &mut [f64]) {
+    pub(super) fn reparameterize(&mut self, b: usize, x: &mut [f64], u: &mut [f64]) {
         let p = [x[6 * b + 3], x[6 * b + 4], x[6 * b + 5]];
         let pd = [u[6 * b + 3], u[6 * b + 4], u[6 * b + 5]];
         let old = euler_rates(self.sequences[b], &p, &pd);
@@ -647,7 +535,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// Event functions: per body `cos p2 − 0.2` (re-parameterise when it
     /// falls through zero), then the joint-limit distances.
-    fn events(&mut self, x: &[f64], u: &[f64], g: &mut [f64]) {
+    pub(super) fn events(&mut self, x: &[f64], u: &[f64], g: &mut [f64]) {
         let n = self.nbodies();
         for b in 0..n {
             g[b] = conditioning(self.sequences[b], &x[6 * b + 3..6 * b + 6]) - SWITCH_BELOW;
@@ -659,7 +547,7 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// Number of event functions.
-    fn event_count(&self) -> usize {
+    pub(super) fn event_count(&self) -> usize {
         self.nbodies() + self.forces.event_count()
     }
 
