@@ -8,10 +8,12 @@ mod common;
 
 use humdyn::Model;
 use humdyn::human::{HumanOptions, Sex, ThreeDof, human};
-use humdyn::io::bvh::{Bvh, BvhUnits, Channel, LengthUnit, parse_str, read_file, write_bvh};
+use humdyn::io::LengthUnit;
+use humdyn::io::bvh::{Bvh, BvhUnits, parse_str, read_file, write_bvh};
 use humdyn::io::trc;
 use humdyn::model::JointType;
 use humdyn::motion::retarget::{JointMap, RestPose, RetargetOptions, RootPosition, Scale, normalize_name, retarget};
+use humdyn::motion::{Channel, SkeletalMotion};
 use humdyn::spatial::rotation::{EulerSequence, rot_axis};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -71,13 +73,13 @@ fn sample_bvh(unit: LengthUnit) -> Bvh {
             row
         })
         .collect();
-    Bvh { joints, frame_time: 1.0 / 120.0, frames, unit }
+    Bvh { motion: SkeletalMotion { joints, frame_time: 1.0 / 120.0, frames }, unit }
 }
 
 fn assert_same(a: &Bvh, b: &Bvh, tol: f64) -> f64 {
-    assert_eq!(a.joints.len(), b.joints.len());
+    assert_eq!(a.motion.joints.len(), b.motion.joints.len());
     let mut worst: f64 = 0.0;
-    for (x, y) in a.joints.iter().zip(&b.joints) {
+    for (x, y) in a.motion.joints.iter().zip(&b.motion.joints) {
         assert_eq!(x.name, y.name);
         assert_eq!(x.parent, y.parent);
         assert_eq!(x.channels, y.channels);
@@ -87,9 +89,9 @@ fn assert_same(a: &Bvh, b: &Bvh, tol: f64) -> f64 {
             worst = worst.max((e - f).abs().max());
         }
     }
-    assert!((a.frame_time - b.frame_time).abs() < 1e-15);
-    assert_eq!(a.frames.len(), b.frames.len());
-    for (r, s) in a.frames.iter().zip(&b.frames) {
+    assert!((a.motion.frame_time - b.motion.frame_time).abs() < 1e-15);
+    assert_eq!(a.motion.frames.len(), b.motion.frames.len());
+    for (r, s) in a.motion.frames.iter().zip(&b.motion.frames) {
         assert_eq!(r.len(), s.len());
         for (u, v) in r.iter().zip(s) {
             worst = worst.max((u - v).abs());
@@ -115,8 +117,8 @@ fn written_bvh_reads_back_to_the_same_values() {
         let worst = assert_same(&original, &back, 1e-9);
         println!("{unit:?} via {units:?}: largest difference {worst:.1e}");
         // the same world placements, frame by frame
-        for f in 0..original.nframes() {
-            let (x, y) = (original.global_transforms(f).unwrap(), back.global_transforms(f).unwrap());
+        for f in 0..original.motion.nframes() {
+            let (x, y) = (original.motion.global_transforms(f).unwrap(), back.motion.global_transforms(f).unwrap());
             for (a, b) in x.iter().zip(&y) {
                 assert!((a.rot - b.rot).abs().max() < 1e-9 && (a.trans - b.trans).abs().max() < 1e-9);
             }
@@ -129,11 +131,11 @@ fn written_bvh_reads_back_to_the_same_values() {
 #[test]
 fn local_rotations_follow_the_channel_order() {
     let bvh = sample_bvh(LengthUnit::Centimetres);
-    let starts = bvh.channel_starts();
-    for f in 0..bvh.nframes() {
-        for (i, j) in bvh.joints.iter().enumerate() {
-            let x = bvh.local_transform(i, f).unwrap();
-            let values = &bvh.frames[f][starts[i]..starts[i] + j.channels.len()];
+    let starts = bvh.motion.channel_starts();
+    for f in 0..bvh.motion.nframes() {
+        for (i, j) in bvh.motion.joints.iter().enumerate() {
+            let x = bvh.motion.local_transform(i, f).unwrap();
+            let values = &bvh.motion.frames[f][starts[i]..starts[i] + j.channels.len()];
             // R = R_c1 R_c2 R_c3 over the rotation channels in file order
             let mut r = Matrix3::identity();
             let mut t = j.offset;
@@ -154,7 +156,7 @@ fn local_rotations_follow_the_channel_order() {
             }
         }
     }
-    assert!(bvh.local_transform(99, 0).is_none() && bvh.local_transform(0, 99).is_none());
+    assert!(bvh.motion.local_transform(99, 0).is_none() && bvh.motion.local_transform(0, 99).is_none());
 }
 
 #[test]
@@ -163,16 +165,16 @@ fn reader_tolerates_crlf_tabs_case_and_braces_on_the_same_line() {
                 \tJOINT Left Up Leg {  OFFSET 9 -5 0\r\n  CHANNELS 3 Zrotation Xrotation Yrotation\r\n   end site { OFFSET 0 -40 0 }\r\n }\r\n}\r\n\
                 motion\r\nFRAMES:2\r\nframe time:\t0.0083333\r\n\r\n1 2 3 4 5 6 7 8 9 \r\n\t1e1 -2E-1 +3 0 0 0 0 0 0\r\n\r\n";
     let bvh = parse_str(text, "crlf.bvh", BvhUnits::Auto).unwrap();
-    assert_eq!(bvh.joints.len(), 2);
-    assert_eq!(bvh.joints[0].name, "mixamorig:Hips");
-    assert_eq!(bvh.joints[1].name, "Left Up Leg");
-    assert_eq!(bvh.joints[1].parent, Some(0));
+    assert_eq!(bvh.motion.joints.len(), 2);
+    assert_eq!(bvh.motion.joints[0].name, "mixamorig:Hips");
+    assert_eq!(bvh.motion.joints[1].name, "Left Up Leg");
+    assert_eq!(bvh.motion.joints[1].parent, Some(0));
     assert_eq!(bvh.unit, LengthUnit::Centimetres);
-    assert!((bvh.joints[1].end_site.unwrap() - Vector3::new(0.0, -0.4, 0.0)).norm() < 1e-15);
-    assert_eq!(bvh.nframes(), 2);
-    assert!((bvh.frame_time - 0.0083333).abs() < 1e-15);
-    assert!((bvh.frames[1][0] - 0.1).abs() < 1e-15 && (bvh.frames[1][1] + 0.002).abs() < 1e-15);
-    assert!((bvh.frames[0][3] - deg(4.0)).abs() < 1e-15);
+    assert!((bvh.motion.joints[1].end_site.unwrap() - Vector3::new(0.0, -0.4, 0.0)).norm() < 1e-15);
+    assert_eq!(bvh.motion.nframes(), 2);
+    assert!((bvh.motion.frame_time - 0.0083333).abs() < 1e-15);
+    assert!((bvh.motion.frames[1][0] - 0.1).abs() < 1e-15 && (bvh.motion.frames[1][1] + 0.002).abs() < 1e-15);
+    assert!((bvh.motion.frames[0][3] - deg(4.0)).abs() < 1e-15);
     assert_eq!(normalize_name("mixamorig:Left_Up-Leg"), "leftupleg");
     assert_eq!(normalize_name("Bip01 L Thigh"), "lthigh");
 }
@@ -217,8 +219,8 @@ Frame Time: 0.04
     ];
     let mut worst: f64 = 0.0;
     for (f, e) in expected.iter().enumerate() {
-        let p = bvh.global_positions(f).unwrap();
-        let tips = bvh.end_site_positions(f).unwrap();
+        let p = bvh.motion.global_positions(f).unwrap();
+        let tips = bvh.motion.end_site_positions(f).unwrap();
         assert!(tips[0].is_none());
         for (got, want) in [p[0], p[1], tips[1].unwrap()].iter().zip(e) {
             worst = worst.max((got - want).norm());
@@ -226,7 +228,7 @@ Frame Time: 0.04
     }
     println!("two-joint forward kinematics: largest error {worst:.1e} m");
     assert!(worst < 1e-15);
-    assert_eq!(bvh.times(), vec![0.0, 0.04, 0.08]);
+    assert_eq!(bvh.motion.times(), vec![0.0, 0.04, 0.08]);
 }
 
 // ---------------------------------------------------------------------------
@@ -253,11 +255,11 @@ fn retargeting_recovers_single_axis_rotations() {
         // frames given channel by channel, in degrees and cm, about single
         // BVH axes (X left, Y up, Z forward)
         let set = |row: &mut Vec<f64>, joint: &str, ch: Channel, value: f64| {
-            let i = bvh.joint_index(joint).unwrap();
-            let k = bvh.joints[i].channels.iter().position(|c| *c == ch).unwrap();
-            row[bvh.channel_starts()[i] + k] = value;
+            let i = bvh.motion.joint_index(joint).unwrap();
+            let k = bvh.motion.joints[i].channels.iter().position(|c| *c == ch).unwrap();
+            row[bvh.motion.channel_starts()[i] + k] = value;
         };
-        let n = bvh.channel_count();
+        let n = bvh.motion.channel_count();
         let mut f0 = vec![0.0; n];
         set(&mut f0, "Hips", Yposition, 0.0);
         let mut f1 = vec![0.0; n];
@@ -273,7 +275,7 @@ fn retargeting_recovers_single_axis_rotations() {
         set(&mut f2, "Spine", Yrotation, deg(10.0)); // waist axial rotation
         set(&mut f2, "Neck", Zrotation, deg(12.0)); // neck about the forward axis
         set(&mut f2, "Hips", Zposition, 0.5);
-        bvh.frames = vec![f0, f1, f2];
+        bvh.motion.frames = vec![f0, f1, f2];
         // through the text, as a file would come
         let bvh = parse_str(&write_bvh(&bvh), "standing.bvh", BvhUnits::Auto).unwrap();
         assert_eq!(bvh.unit, LengthUnit::Centimetres);
@@ -309,7 +311,7 @@ fn retargeting_recovers_single_axis_rotations() {
 
         for align_bones in [false, true] {
             let options = RetargetOptions { align_bones, ..Default::default() };
-            let out = retarget(&bvh, &model, &options).unwrap();
+            let out = retarget(&bvh.motion, &model, &options).unwrap();
             assert!((out.scale - 1.0).abs() < 1e-12, "the skeleton has the model's legs: {}", out.scale);
             assert_eq!(out.times, vec![0.0, 0.01, 0.02]);
             assert_eq!(out.ignored, vec!["LeftShoulder".to_string()]);
@@ -366,10 +368,10 @@ fn retargeting_recovers_random_configurations() {
     let clavicle: Vec<Matrix3<f64>> = (0..qs.len())
         .map(|_| EulerSequence::ZXY.matrix([rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3), 0.1]))
         .collect();
-    bvh.frames = frames_for(&model, &bvh, &of_body, &qs, &clavicle);
+    bvh.motion.frames = frames_for(&model, &bvh.motion, &of_body, &qs, &clavicle);
     let bvh = parse_str(&write_bvh(&bvh), "random.bvh", BvhUnits::Auto).unwrap();
     for align_bones in [false, true] {
-        let out = retarget(&bvh, &model, &RetargetOptions { align_bones, ..Default::default() }).unwrap();
+        let out = retarget(&bvh.motion, &model, &RetargetOptions { align_bones, ..Default::default() }).unwrap();
         let worst = out.q.iter().zip(&qs).map(|(a, b)| largest_difference(a, b)).fold(0.0, f64::max);
         println!("21 random frames, align {align_bones}: largest coordinate error {worst:.1e}");
         assert!(worst < 1e-6, "{worst:e}");
@@ -377,29 +379,29 @@ fn retargeting_recovers_random_configurations() {
     // the skeleton at the recovered q is where the BVH's joints are (the
     // BVH's joints, converted, against the model's joint origins)
     let c = c_matrix();
-    let out = retarget(&bvh, &model, &RetargetOptions::default()).unwrap();
+    let out = retarget(&bvh.motion, &model, &RetargetOptions::default()).unwrap();
     let mut worst: f64 = 0.0;
     for (f, q) in out.q.iter().enumerate() {
         let x = placements(&model, q);
-        let p = bvh.global_positions(f).unwrap();
+        let p = bvh.motion.global_positions(f).unwrap();
         for b in 1..model.nbodies() {
             let j = of_body[b];
             // the left arm hangs from the (rotating) clavicle in the BVH
-            if bvh.joints[j].name.contains("Left")
-                && !bvh.joints[j].name.contains("Leg")
-                && !bvh.joints[j].name.contains("Foot")
+            if bvh.motion.joints[j].name.contains("Left")
+                && !bvh.motion.joints[j].name.contains("Leg")
+                && !bvh.motion.joints[j].name.contains("Foot")
             {
                 continue;
             }
-            if bvh.joints[j].channels.len() == 6 && bvh.joints[j].parent.is_some() {
+            if bvh.motion.joints[j].channels.len() == 6 && bvh.motion.joints[j].parent.is_some() {
                 continue; // position channels move it off the model's joint
             }
             let ancestors_translate = {
-                let mut k = bvh.joints[j].parent;
+                let mut k = bvh.motion.joints[j].parent;
                 let mut any = false;
                 while let Some(a) = k {
-                    any |= bvh.joints[a].channels.len() == 6 && bvh.joints[a].parent.is_some();
-                    k = bvh.joints[a].parent;
+                    any |= bvh.motion.joints[a].channels.len() == 6 && bvh.motion.joints[a].parent.is_some();
+                    k = bvh.motion.joints[a].parent;
                 }
                 any
             };
@@ -420,27 +422,27 @@ fn aligned_bones_turn_a_t_pose_rest_into_the_standing_pose() {
     // T-pose: the arms' bones point sideways (BVH +X is the left, -X the right)
     for (side, sign) in [("Left", 1.0), ("Right", -1.0)] {
         for name in [format!("{side}ForeArm"), format!("{side}Hand")] {
-            let i = bvh.joints.iter().position(|j| normalize_name(&j.name) == normalize_name(&name)).unwrap();
-            let len = bvh.joints[i].offset.norm();
-            bvh.joints[i].offset = Vector3::new(sign * len, 0.0, 0.0);
-            if let Some(e) = &mut bvh.joints[i].end_site {
+            let i = bvh.motion.joints.iter().position(|j| normalize_name(&j.name) == normalize_name(&name)).unwrap();
+            let len = bvh.motion.joints[i].offset.norm();
+            bvh.motion.joints[i].offset = Vector3::new(sign * len, 0.0, 0.0);
+            if let Some(e) = &mut bvh.motion.joints[i].end_site {
                 *e = Vector3::new(sign * e.norm(), 0.0, 0.0);
             }
         }
     }
     // one frame at rest (T-pose), one with the arms lowered by 90° about
     // the forward axis (Z): left arm by -90°, right arm by +90°
-    let n = bvh.channel_count();
-    let starts = bvh.channel_starts();
+    let n = bvh.motion.channel_count();
+    let starts = bvh.motion.channel_starts();
     let mut down = vec![0.0; n];
     for (name, a) in [("mixamorig:LeftArm", -90.0), ("RightArm", 90.0)] {
-        let i = bvh.joint_index(name).unwrap();
-        let k = bvh.joints[i].channels.iter().position(|c| *c == Zrotation).unwrap();
+        let i = bvh.motion.joint_index(name).unwrap();
+        let k = bvh.motion.joints[i].channels.iter().position(|c| *c == Zrotation).unwrap();
         down[starts[i] + k] = deg(a);
     }
-    bvh.frames = vec![vec![0.0; n], down];
+    bvh.motion.frames = vec![vec![0.0; n], down];
     let std = model.pose("standing").unwrap().to_vec();
-    let out = retarget(&bvh, &model, &RetargetOptions { align_bones: true, ..Default::default() }).unwrap();
+    let out = retarget(&bvh.motion, &model, &RetargetOptions { align_bones: true, ..Default::default() }).unwrap();
     // arms lowered: standing
     let d = largest_difference(&out.q[1], &std);
     println!("T-pose with arms lowered, aligned bones: off the standing pose by {d:.1e}");
@@ -454,7 +456,7 @@ fn aligned_bones_turn_a_t_pose_rest_into_the_standing_pose() {
         assert!((dir - Vector3::new(0.0, side, 0.0)).norm() < 1e-9, "{ua}: {dir:?}");
     }
     // without alignment the rest pose is the standing pose
-    let plain = retarget(&bvh, &model, &RetargetOptions::default()).unwrap();
+    let plain = retarget(&bvh.motion, &model, &RetargetOptions::default()).unwrap();
     assert!(largest_difference(&plain.q[0], &std) < 1e-12);
 }
 
@@ -462,10 +464,10 @@ fn aligned_bones_turn_a_t_pose_rest_into_the_standing_pose() {
 fn retargeting_options_and_errors() {
     let model = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap();
     let (mut bvh, _) = standing_skeleton(&model);
-    let n = bvh.channel_count();
+    let n = bvh.motion.channel_count();
     let mut f1 = vec![0.0; n];
     f1[1] = 0.2; // Hips Yposition
-    bvh.frames = vec![vec![0.0; n], f1];
+    bvh.motion.frames = vec![vec![0.0; n], f1];
     let std = model.pose("standing").unwrap().to_vec();
     // an explicit map, a fixed scale, the root relative to a rest frame
     let map = JointMap::explicit(&[("Hips", "root"), ("LeftLeg", "knee_l")]);
@@ -476,14 +478,14 @@ fn retargeting_options_and_errors() {
         rest: RestPose::Frame(0),
         ..Default::default()
     };
-    let out = retarget(&bvh, &model, &options).unwrap();
+    let out = retarget(&bvh.motion, &model, &options).unwrap();
     assert_eq!(out.used.len(), 2);
     assert_eq!(out.unmapped.len(), 15);
-    assert_eq!(out.ignored.len(), bvh.joints.len() - 2);
+    assert_eq!(out.ignored.len(), bvh.motion.joints.len() - 2);
     assert!(largest_difference(&out.q[0], &std) < 1e-12);
     assert!((out.q[1][2] - (std[2] + 0.1)).abs() < 1e-12, "half of 0.2 m up");
     // errors
-    let bad = |o: RetargetOptions| retarget(&bvh, &model, &o).unwrap_err().to_string();
+    let bad = |o: RetargetOptions| retarget(&bvh.motion, &model, &o).unwrap_err().to_string();
     let e = bad(RetargetOptions { map: JointMap::explicit(&[("Nope", "root")]), ..Default::default() });
     assert!(e.contains("\"Nope\""), "{e}");
     let e = bad(RetargetOptions { map: JointMap::explicit(&[("Hips", "tail")]), ..Default::default() });
@@ -501,17 +503,20 @@ fn retargeting_options_and_errors() {
     // a Z-up, X-forward file: turn the skeleton and give the axes
     let turn = Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0); // BVH(Y up, Z fwd) → (Z up, X fwd)
     let mut zup = bvh.clone();
-    for j in &mut zup.joints {
+    for j in &mut zup.motion.joints {
         j.offset = turn * j.offset;
         j.end_site = j.end_site.map(|e| turn * e);
     }
-    for row in &mut zup.frames {
+    for row in &mut zup.motion.frames {
         let p = Vector3::new(row[0], row[1], row[2]);
         let t = turn * p;
         row[..3].copy_from_slice(t.as_slice());
     }
-    let out =
-        retarget(&zup, &model, &RetargetOptions { up: Vector3::z(), forward: Vector3::x(), ..Default::default() });
+    let out = retarget(
+        &zup.motion,
+        &model,
+        &RetargetOptions { up: Vector3::z(), forward: Vector3::x(), ..Default::default() },
+    );
     let out = out.unwrap();
     assert!(largest_difference(&out.q[0], &std) < 1e-9);
     assert!((out.q[1][2] - (std[2] + 0.2)).abs() < 1e-9);
@@ -629,8 +634,8 @@ fn readers_survive_every_prefix_and_mutation() {
         {
             let again = parse_str(&write_bvh(&bvh), "again.bvh", BvhUnits::Auto);
             assert!(again.is_ok(), "{:?}", again.err());
-            for f in 0..bvh.nframes() {
-                assert!(bvh.global_positions(f).is_some());
+            for f in 0..bvh.motion.nframes() {
+                assert!(bvh.motion.global_positions(f).is_some());
             }
         }
     }

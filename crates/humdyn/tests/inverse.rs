@@ -280,13 +280,13 @@ fn a_bvh_walk_written_from_the_human_model_gives_back_its_motion_and_its_dynamic
         .collect();
     let (mut bvh, of_body) = common::skeleton::standing_skeleton(&model);
     let clavicle = vec![nalgebra::Matrix3::identity(); qs.len()];
-    bvh.frames = common::skeleton::frames_for(&model, &bvh, &of_body, &qs, &clavicle);
+    bvh.motion.frames = common::skeleton::frames_for(&model, &bvh.motion, &of_body, &qs, &clavicle);
     let text = write_bvh(&bvh);
     if let Ok(p) = std::env::var("HUMDYN_WRITE_BVH") {
         std::fs::write(p, &text).unwrap();
     }
     let back = parse_str(&text, "walk.bvh", BvhUnits::Auto).expect("reads");
-    let r = retarget(&back, &model, &RetargetOptions::default()).expect("retargets");
+    let r = retarget(&back.motion, &model, &RetargetOptions::default()).expect("retargets");
     let mut worst = 0.0f64;
     for (a, b) in r.q.iter().zip(&qs) {
         for k in 7..model.nq() {

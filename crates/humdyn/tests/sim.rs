@@ -14,10 +14,9 @@ use humdyn::algorithms::centroidal_momentum;
 use humdyn::human::{HumanOptions, Sex, human};
 use humdyn::model::random::{all_joint_types, random_tree};
 use humdyn::model::{BodySpec, JointType, ModelBuilder};
+use humdyn::motion::TorqueTable;
 use humdyn::sim::body::BodyCoordinates;
-use humdyn::sim::{
-    Actuation, Formulation, IntegratorKind, JointForces, Outcome, Settings, SimError, TorqueTable, simulate,
-};
+use humdyn::sim::{Actuation, Formulation, IntegratorKind, JointForces, Outcome, Settings, SimError, simulate};
 use humdyn::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use rand::Rng;

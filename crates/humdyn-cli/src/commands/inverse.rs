@@ -173,8 +173,9 @@ pub fn run(a: &Args) -> Result<()> {
             bail!("a BVH motion is retargeted onto the human body: give --height and --mass (or a human model file)")
         };
         let b = humdyn::io::bvh::read_file(&a.motion, humdyn::io::bvh::BvhUnits::Auto)?;
-        let r = humdyn::motion::retarget::retarget(&b, model, &humdyn::motion::retarget::RetargetOptions::default())
-            .with_context(|| format!("retargeting {} onto the human body", a.motion.display()))?;
+        let r =
+            humdyn::motion::retarget::retarget(&b.motion, model, &humdyn::motion::retarget::RetargetOptions::default())
+                .with_context(|| format!("retargeting {} onto the human body", a.motion.display()))?;
         notes.push(format!(
             "BVH retargeted ({} frames, positions scaled by {:.4}): {}",
             r.times.len(),

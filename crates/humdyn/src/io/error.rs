@@ -1,7 +1,38 @@
-//! Import errors with their position, and the notes an importer writes
-//! about what it ignored or converted.
+//! Import errors with their position (and the position itself), and the
+//! notes an importer writes about what it ignored or converted.
 
 use std::fmt;
+
+/// A place in a text file: the file's name, a 1-based line and column (0
+/// when not meaningful). Displayed as `file:line:column`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    /// The file's name or path as the caller gave it.
+    pub file: String,
+    /// 1-based line, 0 when the error is about the whole file.
+    pub line: u32,
+    /// 1-based column (in characters), 0 when the error is about a line.
+    pub column: u32,
+}
+
+impl Location {
+    pub(crate) fn new(file: &str, line: u32, column: u32) -> Self {
+        Self { file: file.to_string(), line, column }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if self.line > 0 {
+            write!(f, ":{}", self.line)?;
+            if self.column > 0 {
+                write!(f, ":{}", self.column)?;
+            }
+        }
+        Ok(())
+    }
+}
 
 /// An error in an input file: where it is and what is wrong.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -31,8 +31,10 @@ pub mod stl;
 pub mod sto;
 pub mod torques;
 pub mod trc;
+mod units;
 pub mod urdf;
 mod urdf_export;
 mod xml;
 
-pub use error::{ImportError, Note, NoteKind, parse_path};
+pub use error::{ImportError, Location, Note, NoteKind, parse_path};
+pub use units::LengthUnit;

@@ -13,7 +13,7 @@
 
 use super::ImportError;
 use crate::model::Model;
-use crate::sim::{TableError, TorqueTable};
+use crate::motion::{TableError, TorqueTable};
 use std::path::Path;
 
 /// Parses a torque table from `text` for `model` (errors carry the line

@@ -26,7 +26,7 @@
 //! data: Y up). Errors give the file, line and column, what was expected and
 //! what was found; no input makes the reader panic.
 
-use super::bvh::{LengthUnit, Location};
+use super::{LengthUnit, Location};
 use crate::motion::Markers;
 use nalgebra::Vector3;
 use std::path::Path;

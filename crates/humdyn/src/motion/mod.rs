@@ -19,7 +19,10 @@
 //!   frames, pelvis tilt, support phases, cycles);
 //! - [`retarget`]: a BVH motion retargeted onto the human model's
 //!   coordinates;
-//! - `markers`: marker trajectories, as motion capture records them.
+//! - `markers`: marker trajectories, as motion capture records them;
+//! - `skeletal`: a skeleton and its motion (a BVH file's content) and its
+//!   forward kinematics;
+//! - `torques`: applied joint forces tabulated over time.
 //!
 //! ```
 //! use humdyn::motion::{KeyFrames, KeyFrameMotion};
@@ -46,7 +49,9 @@ mod markers;
 mod planted;
 mod prescribed;
 pub mod retarget;
+mod skeletal;
 mod spline;
+mod torques;
 
 pub use filter::{
     Section, SosFilter, butterworth, butterworth_zero_phase, filtfilt, filtfilt_padded, lowpass_iir_opensim,
@@ -60,7 +65,9 @@ pub use keyframes::{KeyFrameMotion, KeyFrames};
 pub use markers::Markers;
 pub use planted::{Planted, plant};
 pub use prescribed::{PrescribedMotion, Source};
+pub use skeletal::{Channel, SkeletalJoint, SkeletalMotion};
 pub use spline::{CubicEnd, CubicSpline, QuinticSpline};
+pub use torques::{TableError, TorqueTable};
 
 /// Why a spline, filter, key-frame motion or gait pattern could not be made
 /// or evaluated. Each variant names the argument (or key frame and column),

@@ -34,7 +34,7 @@
 //! joint's world rotation includes every BVH ancestor's (a `LeftShoulder`
 //! clavicle's rotation ends up in the model's shoulder).
 
-use crate::io::bvh::Bvh;
+use super::SkeletalMotion;
 use crate::model::{JointType, Model};
 use crate::spatial::Transform;
 use crate::spatial::rotation::rot_unit_axis;
@@ -328,10 +328,10 @@ pub enum RetargetError {
     /// positive.
     #[error("{0}")]
     Scale(String),
-    /// A hand-built [`Bvh`] whose parents do not precede their children.
+    /// A hand-built [`SkeletalMotion`] whose parents do not precede their children.
     #[error("the BVH hierarchy is not in order: {0}")]
     Hierarchy(String),
-    /// The BVH's rows do not fit its channels (a hand-built [`Bvh`]).
+    /// The BVH's rows do not fit its channels (a hand-built [`SkeletalMotion`]).
     #[error("frame {frame} of the BVH has {found} values, its joints have {expected} channels")]
     Frame {
         /// The frame (0-based).
@@ -397,7 +397,7 @@ fn best_rotation(from: &[Vector3<f64>], to: &[Vector3<f64>]) -> Matrix3<f64> {
 
 /// Retargets `bvh` onto `model` (the human body of
 /// [`crate::human::human`], or any model whose joints the map names).
-pub fn retarget(bvh: &Bvh, model: &Model, options: &RetargetOptions) -> Result<Retargeted, RetargetError> {
+pub fn retarget(bvh: &SkeletalMotion, model: &Model, options: &RetargetOptions) -> Result<Retargeted, RetargetError> {
     let c = basis(&options.up, &options.forward)?;
     let nb = model.nbodies();
     let parents = model.parents();

@@ -29,7 +29,7 @@ mod settings;
 mod system;
 mod tracking;
 
-pub use actuation::{Actuation, ActuationFn, TableError, TorqueTable};
+pub use actuation::{Actuation, ActuationFn};
 pub use collisions::{Collision, collisions};
 pub use error::{BodyError, SimError};
 pub use events::{ContactEvent, Handled, Impact, ImpulseAt};

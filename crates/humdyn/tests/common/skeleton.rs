@@ -4,7 +4,9 @@
 
 use humdyn::Model;
 use humdyn::algorithms::forward_kinematics;
-use humdyn::io::bvh::{Bvh, BvhJoint, Channel, LengthUnit};
+use humdyn::io::LengthUnit;
+use humdyn::io::bvh::Bvh;
+use humdyn::motion::{Channel, SkeletalJoint, SkeletalMotion};
 use humdyn::spatial::rotation::EulerSequence;
 use nalgebra::{Matrix3, Vector3};
 
@@ -23,8 +25,8 @@ pub fn joint(
     offset: [f64; 3],
     channels: &[Channel],
     end: Option<[f64; 3]>,
-) -> BvhJoint {
-    BvhJoint {
+) -> SkeletalJoint {
+    SkeletalJoint {
         name: name.into(),
         parent,
         offset: Vector3::from(offset),
@@ -108,13 +110,16 @@ pub fn standing_skeleton(model: &Model) -> (Bvh, Vec<usize>) {
         joints.push(joint(name, parent, (c.transpose() * (x[b].trans - from)).into(), channels, tip));
         of_body[b] = joints.len() - 1;
     }
-    (Bvh { joints, frame_time: 0.01, frames: vec![], unit: LengthUnit::Centimetres }, of_body)
+    (
+        Bvh { motion: SkeletalMotion { joints, frame_time: 0.01, frames: vec![] }, unit: LengthUnit::Centimetres },
+        of_body,
+    )
 }
 
 /// The channel values that give each BVH joint the world rotation
 /// `g[joint]` (BVH world), the root the position `root` (m), and the
 /// non-root position channels the values `extra`.
-pub fn row_for(bvh: &Bvh, g: &[Matrix3<f64>], root: Vector3<f64>, extra: f64) -> Vec<f64> {
+pub fn row_for(bvh: &SkeletalMotion, g: &[Matrix3<f64>], root: Vector3<f64>, extra: f64) -> Vec<f64> {
     let mut row = vec![];
     for (i, j) in bvh.joints.iter().enumerate() {
         let local = match j.parent {
@@ -143,7 +148,7 @@ pub fn row_for(bvh: &Bvh, g: &[Matrix3<f64>], root: Vector3<f64>, extra: f64) ->
 /// clavicle the rotations `clavicle[f]`.
 pub fn frames_for(
     model: &Model,
-    bvh: &Bvh,
+    bvh: &SkeletalMotion,
     of_body: &[usize],
     qs: &[Vec<f64>],
     clavicle: &[Matrix3<f64>],
