@@ -20,7 +20,7 @@
 
 use crate::plot::{self, Dash, HLine, Layout, LegendEntry, Panel, Series, Shade, palette};
 use anyhow::Result;
-use humdyn::io::sto::Table;
+use humdyn::Table;
 
 /// A joint's title and its right and left series, when present.
 type JointData = (String, Option<Vec<f64>>, Option<Vec<f64>>);

@@ -267,7 +267,7 @@ fn model_human_info_export_eval_and_picture() {
         "-o",
         s(&rigid),
     ]);
-    assert!(err.contains("unknown variant \"wings\""), "{err}");
+    assert!(err.contains("--variant") && err.contains("\"wings\", expected rigid-spine"), "{err}");
     let err = fails(&["model", "human", "--height", "16", "--mass", "55", "--sex", "f", "-o", s(&rigid)]);
     assert!(err.contains("height must be between"), "{err}");
     let err = fails(&["model", "info", s(&toml), "--floating"]);

@@ -279,7 +279,7 @@ fn figures_without_their_columns_are_left_out() {
 #[test]
 fn a_storage_table_gives_the_same_figures() {
     let (labels, rows) = walk();
-    let table = humdyn::io::sto::Table::new("walk", labels.clone(), rows.clone());
+    let table = humdyn::Table::new("walk", labels.clone(), rows.clone());
     let options = Options::standard(&labels, Some(BW));
     assert_eq!(table_figures(&table, &options).unwrap(), figures(&labels, &rows, &options).unwrap());
 }

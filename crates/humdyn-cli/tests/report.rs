@@ -16,7 +16,7 @@ mod report;
 use humdyn::Model;
 use humdyn::algorithms::{center_of_mass, forward_kinematics};
 use humdyn::human::{HumanOptions, Sex, human};
-use humdyn::io::scenario::Scenario;
+use humdyn::scenario::Scenario;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use report::scene::Scene;
 use serde_json::{Value, json};

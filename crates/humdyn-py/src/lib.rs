@@ -17,6 +17,12 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use std::path::PathBuf;
 
+/// A closed choice (a sex, a formulation ...) by its name; a ValueError
+/// naming the argument and the choices otherwise.
+fn choice<T: std::str::FromStr<Err = humdyn::UnknownChoice>>(argument: &str, name: &str) -> PyResult<T> {
+    name.parse().map_err(|e| PyValueError::new_err(format!("{argument}: {e}")))
+}
+
 /// An engine error as a Python exception.
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -773,11 +779,9 @@ fn _model_from_toml(text: &[u8]) -> PyResult<Model> {
 #[pyfunction]
 #[pyo3(signature = (height, mass, sex = "male", variants = None))]
 fn human(height: f64, mass: f64, sex: &str, variants: Option<Vec<String>>) -> PyResult<Model> {
-    let sex = humdyn::human::Sex::from_name(sex)
-        .ok_or_else(|| PyValueError::new_err(format!("sex: expected \"male\" or \"female\", got \"{sex}\"")))?;
-    let mut o = humdyn::human::HumanOptions::new(height, mass, sex);
+    let mut o = humdyn::human::HumanOptions::new(height, mass, choice("sex", sex)?);
     for v in variants.unwrap_or_default() {
-        o.apply_variant(&v).map_err(|e| PyValueError::new_err(format!("variants: {e}")))?;
+        o.apply(choice("variants", &v)?);
     }
     humdyn::human::human(&o).map(Model::new).map_err(value_error)
 }
@@ -851,13 +855,11 @@ fn _run_scenario<'py>(
         }
     }
     let scenario = if changes.is_empty() {
-        humdyn::io::scenario::Scenario::from_file(&path).map_err(value_error)?
+        humdyn::scenario::Scenario::from_file(&path).map_err(value_error)?
     } else {
         let text = overridden(&text, &changes).map_err(|e| PyValueError::new_err(format!("{file}: {e}")))?;
-        let spec = humdyn::io::scenario::parse(&text)
-            .map_err(|e| PyValueError::new_err(format!("{file} (overridden): {e}")))?;
-        let base = path.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
-        humdyn::io::scenario::Scenario::from_spec(&spec, &base)
+        let base = path.parent().unwrap_or(std::path::Path::new(""));
+        humdyn::scenario::Scenario::from_text(&text, base)
             .map_err(|e| PyValueError::new_err(format!("{file} (overridden): {e}")))?
     };
     if scenario.motion.is_some() {
@@ -866,7 +868,7 @@ fn _run_scenario<'py>(
         )));
     }
     let out = py.detach(move || {
-        let humdyn::io::scenario::Scenario { model, q0, v0, forces, settings, .. } = scenario;
+        let humdyn::scenario::Scenario { model, q0, v0, forces, settings, .. } = scenario;
         humdyn::sim::simulate(&model, forces, &settings, &q0, &v0, &mut |_| {})
     });
     let out = out.map_err(|e| PyValueError::new_err(format!("{file}: {e}")))?;
@@ -883,7 +885,7 @@ fn recording_out<'py>(
 }
 
 /// A table's labels and rows as `(columns, samples)`.
-fn table_out<'py>(py: Python<'py>, t: &humdyn::io::sto::Table) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+fn table_out<'py>(py: Python<'py>, t: &humdyn::Table) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     let values: Vec<f64> = t.rows.iter().flat_map(|r| r.iter().copied()).collect();
     Ok((t.labels.clone(), matrix_out(py, t.rows.len(), t.labels.len(), values)?))
 }
@@ -965,8 +967,7 @@ fn _inverse_dynamics<'py>(
             sol
         }
         (None, Some(h), Some(w)) => {
-            let sex = humdyn::human::Sex::from_name(sex)
-                .ok_or_else(|| PyValueError::new_err(format!("sex: expected \"male\" or \"female\", got \"{sex}\"")))?;
+            let sex = choice("sex", sex)?;
             let mut o = humdyn::human::HumanOptions::new(h, w, sex);
             o.three_dof = humdyn::human::ThreeDof::Euler;
             o.rigid_spine = true;
@@ -1031,14 +1032,8 @@ fn _simulate<'py>(
     use humdyn::sim::{Formulation, IntegratorKind, JointForces, Settings};
     let (q0, v0) = (model.vector("q0", q0, Size::Q)?, model.vector("v0", v0, Size::V)?);
     model.check_q(&q0)?;
-    let formulation = Formulation::from_name(formulation).ok_or_else(|| {
-        PyValueError::new_err(format!("formulation: expected \"reduced\" or \"body\", got \"{formulation}\""))
-    })?;
-    let integrator = IntegratorKind::from_name(integrator).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "integrator: expected \"bdf\", \"rk45\" or \"semi-implicit\", got \"{integrator}\""
-        ))
-    })?;
+    let formulation: Formulation = choice("formulation", formulation)?;
+    let integrator: IntegratorKind = choice("integrator", integrator)?;
     let settings = Settings { duration, rate, formulation, integrator, rtol, atol, ..Settings::default() };
     settings.check().map_err(value_error)?;
     let mut forces = JointForces::new(&model.inner);

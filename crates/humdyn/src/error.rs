@@ -62,3 +62,58 @@ pub enum Error {
         name: String,
     },
 }
+
+/// A name that is not one of a closed set of choices (a sex, a variant, a
+/// formulation, an integrator ...).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("\"{found}\", expected {expected}")]
+pub struct UnknownChoice {
+    /// The name given.
+    pub found: String,
+    /// The choices, in words (`male or female`).
+    pub expected: &'static str,
+}
+
+/// Gives a fieldless enum its names, once: `name()`, `FromStr` (any case;
+/// an [`UnknownChoice`] naming the choices otherwise) and
+/// `TryFrom<String>`, through which serde reads it
+/// (`#[serde(try_from = "String")]`), so that files, flags and function
+/// arguments take the same names and get the same message.
+macro_rules! named_choices {
+    ($ty:ident, $expected:literal, { $($variant:ident => $name:literal $(| $alias:literal)*),+ $(,)? }) => {
+        impl $ty {
+            /// The name used on the command line and in files.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name),+
+                }
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = $crate::error::UnknownChoice;
+
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                match s.to_ascii_lowercase().as_str() {
+                    $($name $(| $alias)* => Ok($ty::$variant),)+
+                    _ => Err($crate::error::UnknownChoice { found: s.to_string(), expected: $expected }),
+                }
+            }
+        }
+
+        impl TryFrom<String> for $ty {
+            type Error = $crate::error::UnknownChoice;
+
+            fn try_from(s: String) -> Result<Self, Self::Error> {
+                s.parse()
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+    };
+}
+pub(crate) use named_choices;

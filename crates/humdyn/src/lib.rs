@@ -7,8 +7,8 @@
 //! body ([`human`]), contacts ([`contact`]), integrators ([`integrate`]),
 //! simulation in reduced and body coordinates ([`sim`], [`sim::body`]),
 //! prescribed and recorded motion ([`motion`]), inverse dynamics of trials
-//! ([`inverse`]), and files ([`io`]: URDF, OpenSim, BVH, TRC, the model and
-//! scenario files).
+//! ([`inverse`]), files ([`io`]: URDF, OpenSim, BVH, TRC, the model file)
+//! and scenarios ([`scenario`]: a scenario file resolved into a run).
 //!
 //! ```
 //! use humdyn::{algorithms, io};
@@ -43,10 +43,13 @@ pub mod io;
 pub mod model;
 pub mod motion;
 mod scalar;
+pub mod scenario;
 pub mod sim;
 pub mod spatial;
+mod table;
 
 pub use data::Data;
-pub use error::Error;
+pub use error::{Error, UnknownChoice};
 pub use model::Model;
 pub use scalar::{Real, real};
+pub use table::Table;

@@ -385,7 +385,7 @@ fn a_mass_riding_a_trampoline_bed_oscillates_at_the_mass_spring_period() {
 
 #[test]
 fn a_scenario_drops_a_human_on_its_feet_and_bad_contact_keys_are_named() {
-    use humdyn::io::scenario::{Scenario, parse};
+    use humdyn::scenario::{Scenario, parse};
     let text = r#"
 [body]
 human = { height = 1.75, mass = 70.0, sex = "male" }

@@ -87,12 +87,12 @@ fn broken_external_loads_give_precise_errors() {
 
 #[test]
 fn storage_tables_round_trip_and_read_header_variants() {
-    let t = sto::Table::new(
+    let t = humdyn::Table::new(
         "t",
         vec!["time".into(), "a".into(), "b".into()],
         vec![vec![0.0, 1.0 / 3.0, -2e-300], vec![0.1, 5.0, 6.0]],
     );
-    let back = sto::parse_str(&t.to_sto()).unwrap();
+    let back = sto::parse_str(&sto::to_sto(&t)).unwrap();
     assert_eq!(back.rows, t.rows, "17 significant digits read back exactly");
     assert_eq!(back.labels, t.labels);
     assert_eq!(back.in_degrees, Some(false));
@@ -103,7 +103,7 @@ fn storage_tables_round_trip_and_read_header_variants() {
     assert_eq!(v.in_degrees, Some(true));
     assert_eq!(v.header, vec!["DataType=double".to_string()]);
     // every prefix of a valid file: an error or a table, never a panic
-    let full = t.to_sto();
+    let full = sto::to_sto(&t);
     for k in 0..full.len() {
         if full.is_char_boundary(k) {
             let _ = sto::parse_str(&full[..k]);

@@ -484,7 +484,7 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
 
 #[test]
 fn scenario_files_describe_rigid_contacts_and_handholds_and_name_bad_keys_with_their_line() {
-    use humdyn::io::scenario::{Scenario, parse};
+    use humdyn::scenario::{Scenario, parse};
     let text = r#"
 [body]
 human = { height = 1.75, mass = 70.0, sex = "male" }

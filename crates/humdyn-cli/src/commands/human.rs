@@ -1,8 +1,8 @@
 //! `humdyn model human --height H --mass M --sex S [--variant ...] -o human.toml`.
 
 use crate::output::write_atomic;
-use anyhow::{Context, Result};
-use humdyn::human::{HumanOptions, Sex, human};
+use anyhow::Result;
+use humdyn::human::{HumanOptions, Sex, Variant, human};
 use humdyn::io::model_file::spec_to_string;
 use std::path::PathBuf;
 
@@ -16,11 +16,11 @@ pub struct Args {
     mass: f64,
     /// male or female (selects de Leva's table).
     #[arg(long)]
-    sex: String,
+    sex: Sex,
     /// Variants, comma-separated: rigid-spine, revolute-elbows, euler (3-dof joints as X-Y-Z Euler angles),
     /// ellipsoids (uniform-ellipsoid inertias).
     #[arg(long, value_delimiter = ',')]
-    variant: Vec<String>,
+    variant: Vec<Variant>,
     /// Factor on the spine and neck soft-tissue stiffness (damping follows its square root).
     #[arg(long, default_value_t = 1.0)]
     tissue_stiffness: f64,
@@ -29,18 +29,11 @@ pub struct Args {
     output: PathBuf,
 }
 
-/// The builder options for the command-line arguments.
-pub fn options(height: f64, mass: f64, sex: &str, variants: &[String]) -> Result<HumanOptions> {
-    let sex = Sex::from_name(sex).with_context(|| format!("--sex: \"{sex}\" is not male or female"))?;
-    let mut o = HumanOptions::new(height, mass, sex);
-    for v in variants {
-        o.apply_variant(v).map_err(|e| anyhow::anyhow!("--variant: {e}"))?;
-    }
-    Ok(o)
-}
-
 pub fn run(args: &Args) -> Result<()> {
-    let mut o = options(args.height, args.mass, &args.sex, &args.variant)?;
+    let mut o = HumanOptions::new(args.height, args.mass, args.sex);
+    for &v in &args.variant {
+        o.apply(v);
+    }
     o.tissue_stiffness = args.tissue_stiffness;
     let model = human(&o)?;
     let text = spec_to_string(model.spec())?;

@@ -35,7 +35,7 @@ pub struct Args {
     mass: Option<f64>,
     /// male or female (de Leva's table for the generic human model).
     #[arg(long, default_value = "male")]
-    sex: String,
+    sex: Sex,
     /// Scale the generic human to a subject's segment lengths: the subject's OpenSim model (.osim) or a static marker trial (.trc).
     #[arg(long, requires = "height")]
     scale_to: Option<PathBuf>,
@@ -97,8 +97,7 @@ fn scaled_human(
     notes: &mut Vec<String>,
     header: &mut Vec<String>,
 ) -> Result<(humdyn::Model, HumanFit, String)> {
-    let sex = Sex::from_name(&a.sex).with_context(|| format!("--sex: expected male or female, got \"{}\"", a.sex))?;
-    let mut o = HumanOptions::new(height, mass, sex);
+    let mut o = HumanOptions::new(height, mass, a.sex);
     o.three_dof = ThreeDof::Euler;
     o.rigid_spine = true;
     let mut fit = HumanFit::generic(height);
@@ -269,7 +268,7 @@ struct RunInfo<'a> {
 /// interpolated linearly at our times): per column the largest and RMS
 /// differences, the RMS as % of the reference's range and the correlation,
 /// as JSON, and a figure of both.
-fn compare(ours: &sto::Table, reference: &sto::Table, path: &Path) -> Result<(serde_json::Value, String)> {
+fn compare(ours: &humdyn::Table, reference: &humdyn::Table, path: &Path) -> Result<(serde_json::Value, String)> {
     let times = ours.times();
     let rt = reference.times();
     let at = |col: &[f64], t: f64| -> f64 {
@@ -348,13 +347,13 @@ fn write_outputs(a: &Args, s: &Solution, info: &RunInfo) -> Result<()> {
     let RunInfo { model, mass, filter, grf_kind, notes, report, comparison } = *info;
     let dir = &a.output;
     let mut files: Vec<(&str, Vec<u8>)> = vec![
-        ("inverse_dynamics.sto", s.generalized.to_sto().into_bytes()),
-        ("inverse_dynamics.csv", s.generalized.to_csv().into_bytes()),
-        ("kinematics.sto", s.kinematics.to_sto().into_bytes()),
-        ("reactions.sto", s.reactions.to_sto().into_bytes()),
-        ("reactions.csv", s.reactions.to_csv().into_bytes()),
-        ("kinetics.sto", s.kinetics.to_sto().into_bytes()),
-        ("kinetics.csv", s.kinetics.to_csv().into_bytes()),
+        ("inverse_dynamics.sto", sto::to_sto(&s.generalized).into_bytes()),
+        ("inverse_dynamics.csv", sto::to_csv(&s.generalized).into_bytes()),
+        ("kinematics.sto", sto::to_sto(&s.kinematics).into_bytes()),
+        ("reactions.sto", sto::to_sto(&s.reactions).into_bytes()),
+        ("reactions.csv", sto::to_csv(&s.reactions).into_bytes()),
+        ("kinetics.sto", sto::to_sto(&s.kinetics).into_bytes()),
+        ("kinetics.csv", sto::to_csv(&s.kinetics).into_bytes()),
     ];
     if !report.is_empty() {
         files.push(("import_report.txt", report.as_bytes().to_vec()));

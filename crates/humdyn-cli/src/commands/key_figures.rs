@@ -7,8 +7,8 @@
 //! Flight is every interval in which all the feet's contacts (groups
 //! `foot_r`, `foot_l`) are open, from the run's exact contact events.
 
+use humdyn::Table;
 use humdyn::contact::Environment;
-use humdyn::io::sto::Table;
 use humdyn::sim::{Collision, ContactEvent, collisions};
 use serde_json::{Map, Value, json};
 

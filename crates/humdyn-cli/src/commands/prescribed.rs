@@ -7,11 +7,11 @@
 use super::outcome;
 use crate::output::{print_stdout, write_set};
 use anyhow::{Context, Result};
+use humdyn::Table;
 use humdyn::inverse::Filter;
 use humdyn::inverse::trial::{Ground, HumanFit, human_trial};
-use humdyn::io::scenario::Scenario;
-use humdyn::io::sto::Table;
 use humdyn::motion::PrescribedMotion;
+use humdyn::scenario::Scenario;
 use serde_json::json;
 use std::path::Path;
 
@@ -175,10 +175,10 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     let figures = crate::figures::table_figures(&ts, &options)?;
     let mut names: Vec<String> = vec![];
     let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("timeseries.csv".into(), ts.to_csv().into_bytes()),
+        ("timeseries.csv".into(), humdyn::io::sto::to_csv(&ts).into_bytes()),
         // OpenSim's storage files hold 0 where a centre of pressure is
         // undefined (the CSV keeps NaN)
-        ("timeseries.sto".into(), without_nan(&ts).to_sto().into_bytes()),
+        ("timeseries.sto".into(), humdyn::io::sto::to_sto(&without_nan(&ts)).into_bytes()),
     ];
     for f in &figures {
         files.push((format!("{}.svg", f.name), f.svg.clone().into_bytes()));

@@ -7,11 +7,11 @@ use super::eval::{StatesFile, to_native};
 use crate::output::write_atomic;
 use anyhow::{Context, Result, bail};
 use humdyn::Model;
-use humdyn::io::scenario::{
+use humdyn::model::Layout;
+use humdyn::scenario::{
     BodySpec, ForcesSpec, InitialSpec, ResolveError, Scenario, ScenarioSpec, SimulationSpec, SpecError,
 };
-use humdyn::model::Layout;
-use humdyn::sim::{Outcome, Progress, Settings, simulate_with_stop};
+use humdyn::sim::{Formulation, IntegratorKind, Outcome, Progress, Settings, simulate_with_stop};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -29,10 +29,10 @@ pub struct SimulateArgs {
     duration: f64,
     /// reduced (joint coordinates, paper 000) or body (body coordinates with multipliers, paper 001).
     #[arg(long, default_value = "reduced")]
-    formulation: String,
+    formulation: Formulation,
     /// bdf (Gear's variable order, variable step), rk45 (Dormand–Prince) or semi-implicit (fixed-step Euler).
     #[arg(long, default_value = "bdf")]
-    integrator: String,
+    integrator: IntegratorKind,
     /// Relative tolerance (bdf, rk45).
     #[arg(long, default_value_t = 1e-6)]
     rtol: f64,
@@ -114,8 +114,8 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         simulation: SimulationSpec {
             duration: args.duration,
             rate: args.rate,
-            formulation: args.formulation.clone(),
-            integrator: args.integrator.clone(),
+            formulation: args.formulation,
+            integrator: args.integrator,
             rtol: args.rtol,
             atol: args.atol,
             step: args.step,
@@ -150,8 +150,7 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     let weight = mass * model.gravity().norm();
     // the samples as an OpenSim storage file too, and the stated outcome
     let rows: Vec<Vec<f64>> = outcome.recording.rows().map(<[f64]>::to_vec).collect();
-    let mut table =
-        humdyn::io::sto::Table::new("humdyn simulation", outcome.recording.columns().to_vec(), rows.clone());
+    let mut table = humdyn::Table::new("humdyn simulation", outcome.recording.columns().to_vec(), rows.clone());
     table.header = vec![format!("humdyn_scenario={}", args.scenario.display())];
     for r in &mut table.rows {
         for x in r.iter_mut() {
@@ -160,7 +159,7 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
             }
         }
     }
-    let samples = humdyn::io::sto::Table::new("", outcome.recording.columns().to_vec(), rows.clone());
+    let samples = humdyn::Table::new("", outcome.recording.columns().to_vec(), rows.clone());
     let figures = super::key_figures::key_figures(&samples, &outcome.contact_events, env.as_ref(), weight);
     let flight = super::outcome::in_flight(&samples, &super::key_figures::foot_status_columns(env.as_ref()));
     let checked = super::outcome::check(&samples, &figures, &checks, None, &flight);
@@ -181,7 +180,7 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
         write_atomic(&args.output.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
         write_atomic(&args.output.join(format!("{}.png", f.name)), &f.png(1600)?)?;
     }
-    write_atomic(&args.output.join("timeseries.sto"), table.to_sto().as_bytes())?;
+    write_atomic(&args.output.join("timeseries.sto"), humdyn::io::sto::to_sto(&table).as_bytes())?;
     write_atomic(&args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
     if !checked.is_empty() {
         eprint!(

@@ -41,7 +41,8 @@ pub use body::{HUMAN_BODIES, human, standing_stature, table_lengths};
 pub use lengths::SegmentLengths;
 
 /// The person's sex, which selects de Leva's male or female table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(try_from = "String")]
 pub enum Sex {
     /// de Leva's male parameters.
     Male,
@@ -49,16 +50,10 @@ pub enum Sex {
     Female,
 }
 
-impl Sex {
-    /// Parses `male`/`m` or `female`/`f`.
-    pub fn from_name(s: &str) -> Option<Sex> {
-        match s.to_ascii_lowercase().as_str() {
-            "male" | "m" => Some(Sex::Male),
-            "female" | "f" => Some(Sex::Female),
-            _ => None,
-        }
-    }
-}
+crate::error::named_choices!(Sex, "male or female", {
+    Male => "male" | "m",
+    Female => "female" | "f",
+});
 
 /// How the segments' inertias are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -127,25 +122,37 @@ impl HumanOptions {
         }
     }
 
-    /// Applies a variant by its name: `rigid-spine`, `revolute-elbows`,
-    /// `euler` (three-dof joints as X–Y–Z Euler angles) or `ellipsoids`
-    /// (uniform-ellipsoid inertias); an unknown name is an error naming the
-    /// known ones.
-    pub fn apply_variant(&mut self, name: &str) -> Result<(), String> {
-        match name {
-            "rigid-spine" => self.rigid_spine = true,
-            "revolute-elbows" => self.revolute_elbows = true,
-            "euler" => self.three_dof = ThreeDof::Euler,
-            "ellipsoids" => self.inertia = InertiaModel::Ellipsoids,
-            other => {
-                return Err(format!(
-                    "unknown variant \"{other}\" (known: rigid-spine, revolute-elbows, euler, ellipsoids)"
-                ));
-            }
+    /// Applies a variant.
+    pub fn apply(&mut self, variant: Variant) {
+        match variant {
+            Variant::RigidSpine => self.rigid_spine = true,
+            Variant::RevoluteElbows => self.revolute_elbows = true,
+            Variant::Euler => self.three_dof = ThreeDof::Euler,
+            Variant::Ellipsoids => self.inertia = InertiaModel::Ellipsoids,
         }
-        Ok(())
     }
 }
+
+/// A variant of the human body, by name in files and on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(try_from = "String")]
+pub enum Variant {
+    /// `rigid-spine`: the spine and neck's six-dof spring joints locked.
+    RigidSpine,
+    /// `revolute-elbows`: flexion-only elbows.
+    RevoluteElbows,
+    /// `euler`: three-dof joints as X–Y–Z Euler angles.
+    Euler,
+    /// `ellipsoids`: uniform-ellipsoid inertias.
+    Ellipsoids,
+}
+
+crate::error::named_choices!(Variant, "rigid-spine, revolute-elbows, euler or ellipsoids", {
+    RigidSpine => "rigid-spine",
+    RevoluteElbows => "revolute-elbows",
+    Euler => "euler",
+    Ellipsoids => "ellipsoids",
+});
 
 /// Why a human model could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -310,7 +310,7 @@ pub fn sagittal_offsets(knee_in_femur: &[(&str, Vector3<f64>)]) -> Vec<(String, 
 /// the standing pose, unwrapped over frames) and `pelvis_tx|ty|tz` (the
 /// root in OpenSim's ground axes; use a zero hip offset), then every
 /// coordinate of the angle joints under its own name.
-pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Result<crate::io::sto::Table, String> {
+pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Result<crate::Table, String> {
     let root = model.joint_index("root").ok_or("the model has no `root` joint: not a humdyn human model")?;
     let rest = model.pose("standing").ok_or("the model has no \"standing\" pose")?;
     let iq = model.idx_q(root);
@@ -352,7 +352,7 @@ pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Resu
         row.extend(own.iter().map(|&k| q[k]));
         rows.push(row);
     }
-    let mut table = crate::io::sto::Table::new("humdyn human motion", labels, rows);
+    let mut table = crate::Table::new("humdyn human motion", labels, rows);
     table.in_degrees = Some(false);
     Ok(table)
 }

@@ -4,9 +4,9 @@
 //! turned into world wrenches on the model's bodies at any time.
 
 use super::InverseError;
+use crate::Table;
 use crate::algorithms::ExternalWrench;
 use crate::io::loads::{ExternalForce, ExternalLoads};
-use crate::io::sto::Table;
 use crate::motion::{CubicEnd, CubicSpline, butterworth_zero_phase, filtfilt};
 use crate::spatial::Transform;
 use nalgebra::Vector3;

@@ -5,9 +5,9 @@
 
 use super::{CoordinateMap, DirectMap, Filter, InverseError, Loads, Problem, Reported, Solution, differentiate, solve};
 use crate::Model;
+use crate::Table;
 use crate::io::loads::ExternalLoads;
 use crate::io::osim::OsimImport;
-use crate::io::sto::Table;
 use crate::spatial::Transform;
 
 /// The external loads of a trial: the plate data and what acts where.

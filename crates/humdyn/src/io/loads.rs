@@ -4,8 +4,8 @@
 //! moment. The data themselves are a storage table ([`super::sto`]).
 
 use super::ImportError;
-use super::sto::Table;
 use super::xml::{child, err_at, parse};
+use crate::Table;
 
 /// One external force: a force, its point of application and a torque,
 /// each from three columns (`identifier` + `x`, `y`, `z`).

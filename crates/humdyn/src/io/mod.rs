@@ -1,5 +1,5 @@
-//! Reading and writing files: models, motions, loads, joint-force tables
-//! and scenarios.
+//! Reading and writing files: models, motions, markers, loads and
+//! joint-force tables (scenario files are read by [`crate::scenario`]).
 //! Parsers take text and return typed errors that carry the file, line and
 //! column; they never panic on bad input.
 //!
@@ -9,8 +9,6 @@
 //!   losslessly.
 //! - [`torques`]: applied joint forces over time from a CSV file.
 //! - [`load`]: any model file by its extension.
-//! - [`scenario`]: scenario files for `humdyn run`, read and resolved into
-//!   a model, an initial state, forces and settings.
 //! - [`osim`]: OpenSim model import (the 4.x layout) with its coordinates,
 //!   markers, couplers and a report of what was ignored.
 //! - [`sto`]: OpenSim storage files (`.mot`, `.sto`), read and written.
@@ -26,7 +24,6 @@ pub mod load;
 pub mod loads;
 pub mod model_file;
 pub mod osim;
-pub mod scenario;
 pub mod stl;
 pub mod sto;
 pub mod torques;

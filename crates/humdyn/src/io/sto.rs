@@ -7,89 +7,47 @@
 //! written with a header that OpenSim reads and any spreadsheet opens.
 
 use super::ImportError;
+use crate::Table;
 use std::fmt::Write as _;
 
-/// A table read from or written to a storage file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Table {
-    /// The first header line when it is not `key=value` (OpenSim puts the
-    /// table's name there).
-    pub name: String,
-    /// `inDegrees` from the header: `Some(true)` for `yes`, `Some(false)`
-    /// for `no`, `None` when absent.
-    pub in_degrees: Option<bool>,
-    /// The other header lines, as written (without `nRows`, `nColumns`,
-    /// `inDegrees` and `endheader`).
-    pub header: Vec<String>,
-    /// Column labels, `time` first.
-    pub labels: Vec<String>,
-    /// Rows of values, one per labelled column (time first).
-    pub rows: Vec<Vec<f64>>,
+/// The storage file text: name line, `version=1`, `nRows`, `nColumns`,
+/// `inDegrees`, the other header lines, `endheader`, the labels and the
+/// rows (tab-separated, 17 significant digits).
+pub fn to_sto(table: &Table) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{}", if table.name.is_empty() { "table" } else { &table.name });
+    let _ = writeln!(s, "version=1");
+    let _ = writeln!(s, "nRows={}", table.rows.len());
+    let _ = writeln!(s, "nColumns={}", table.labels.len());
+    let _ = writeln!(s, "inDegrees={}", if table.in_degrees == Some(true) { "yes" } else { "no" });
+    for h in &table.header {
+        let _ = writeln!(s, "{h}");
+    }
+    let _ = writeln!(s, "endheader");
+    let _ = writeln!(s, "{}", table.labels.join("\t"));
+    for r in &table.rows {
+        let line: Vec<String> = r.iter().map(|x| format!("{x:.17e}")).collect();
+        let _ = writeln!(s, "{}", line.join("\t"));
+    }
+    s
 }
 
-impl Table {
-    /// A table with a name, column labels (time first) and rows.
-    pub fn new(name: impl Into<String>, labels: Vec<String>, rows: Vec<Vec<f64>>) -> Self {
-        Self { name: name.into(), in_degrees: Some(false), header: vec![], labels, rows }
+/// The table as CSV: `# ` lines with the name and header, then the
+/// labels and the rows (shortest round-trip digits).
+pub fn to_csv(table: &Table) -> String {
+    let mut s = String::new();
+    if !table.name.is_empty() {
+        let _ = writeln!(s, "# {}", table.name);
     }
-
-    /// The index of the column labelled `label`.
-    pub fn index(&self, label: &str) -> Option<usize> {
-        self.labels.iter().position(|l| l == label)
+    for h in &table.header {
+        let _ = writeln!(s, "# {h}");
     }
-
-    /// The column labelled `label`.
-    pub fn column(&self, label: &str) -> Option<Vec<f64>> {
-        let k = self.index(label)?;
-        Some(self.rows.iter().map(|r| r[k]).collect())
+    let _ = writeln!(s, "{}", table.labels.join(","));
+    for r in &table.rows {
+        let line: Vec<String> = r.iter().map(|x| format!("{x}")).collect();
+        let _ = writeln!(s, "{}", line.join(","));
     }
-
-    /// The time column.
-    pub fn times(&self) -> Vec<f64> {
-        self.rows.iter().map(|r| r[0]).collect()
-    }
-
-    /// The storage file text: name line, `version=1`, `nRows`, `nColumns`,
-    /// `inDegrees`, the other header lines, `endheader`, the labels and the
-    /// rows (tab-separated, 17 significant digits).
-    pub fn to_sto(&self) -> String {
-        let mut s = String::new();
-        let _ = writeln!(s, "{}", if self.name.is_empty() { "table" } else { &self.name });
-        let _ = writeln!(s, "version=1");
-        let _ = writeln!(s, "nRows={}", self.rows.len());
-        let _ = writeln!(s, "nColumns={}", self.labels.len());
-        let _ = writeln!(s, "inDegrees={}", if self.in_degrees == Some(true) { "yes" } else { "no" });
-        for h in &self.header {
-            let _ = writeln!(s, "{h}");
-        }
-        let _ = writeln!(s, "endheader");
-        let _ = writeln!(s, "{}", self.labels.join("\t"));
-        for r in &self.rows {
-            let line: Vec<String> = r.iter().map(|x| format!("{x:.17e}")).collect();
-            let _ = writeln!(s, "{}", line.join("\t"));
-        }
-        s
-    }
-}
-
-impl Table {
-    /// The table as CSV: `# ` lines with the name and header, then the
-    /// labels and the rows (shortest round-trip digits).
-    pub fn to_csv(&self) -> String {
-        let mut s = String::new();
-        if !self.name.is_empty() {
-            let _ = writeln!(s, "# {}", self.name);
-        }
-        for h in &self.header {
-            let _ = writeln!(s, "# {h}");
-        }
-        let _ = writeln!(s, "{}", self.labels.join(","));
-        for r in &self.rows {
-            let line: Vec<String> = r.iter().map(|x| format!("{x}")).collect();
-            let _ = writeln!(s, "{}", line.join(","));
-        }
-        s
-    }
+    s
 }
 
 /// Reads a storage file; errors carry the file's path.

@@ -9,7 +9,8 @@ use crate::integrate::Tolerances;
 pub const MAX_SAMPLES: f64 = 1e7;
 
 /// The equations of motion simulated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(try_from = "String")]
 pub enum Formulation {
     /// Joint coordinates, paper 000.
     Reduced,
@@ -18,7 +19,8 @@ pub enum Formulation {
 }
 
 /// The time integrator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(try_from = "String")]
 pub enum IntegratorKind {
     /// Gear's variable-order variable-step BDF.
     Bdf,
@@ -28,36 +30,16 @@ pub enum IntegratorKind {
     SemiImplicit,
 }
 
-impl Formulation {
-    /// The name used on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Formulation::Reduced => "reduced",
-            Formulation::Body => "body",
-        }
-    }
+crate::error::named_choices!(Formulation, "reduced or body", {
+    Reduced => "reduced",
+    Body => "body",
+});
 
-    /// The formulation of a [`Self::name`].
-    pub fn from_name(name: &str) -> Option<Self> {
-        [Formulation::Reduced, Formulation::Body].into_iter().find(|f| f.name() == name)
-    }
-}
-
-impl IntegratorKind {
-    /// The name used on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            IntegratorKind::Bdf => "bdf",
-            IntegratorKind::Rk45 => "rk45",
-            IntegratorKind::SemiImplicit => "semi-implicit",
-        }
-    }
-
-    /// The integrator of a [`Self::name`].
-    pub fn from_name(name: &str) -> Option<Self> {
-        [IntegratorKind::Bdf, IntegratorKind::Rk45, IntegratorKind::SemiImplicit].into_iter().find(|i| i.name() == name)
-    }
-}
+crate::error::named_choices!(IntegratorKind, "bdf, rk45 or semi-implicit", {
+    Bdf => "bdf",
+    Rk45 => "rk45",
+    SemiImplicit => "semi-implicit",
+});
 
 /// How to simulate.
 #[derive(Clone, Debug, PartialEq)]
