@@ -255,65 +255,72 @@ impl Bdf {
     /// `Ok(false)` when it is singular.
     fn form_matrix<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<bool, SystemError> {
         self.stats.jacobian_evals += 1;
-        let (t, cj, n) = (self.t, self.cj, self.n);
+        let (t, cj) = (self.t, self.cj);
         let analytic = match self.opts.jacobian {
             JacobianSource::Auto => sys.iteration_matrix(t, &self.y, &self.yp, cj, &mut self.lu.a),
             JacobianSource::FiniteDifference => None,
         };
         match analytic {
             Some(r) => r?,
-            None => {
-                // perturbations as DASSL's DDAJAC, sqrt(u) · max(|y|, |h ẏ|, w),
-                // and at least sqrt(u) times the typical magnitude
-                let squr = f64::EPSILON.sqrt();
-                let del = |y: f64, yp: f64, w: f64, h: f64| {
-                    let d = squr * y.abs().max((h * yp).abs()).max(w);
-                    let d = if h * yp < 0.0 { -d } else { d };
-                    (y + d) - y
-                };
-                if let Some(sp) = &self.sparsity {
-                    self.lu.a.fill(0.0);
-                    for group in &sp.groups {
-                        for &j in group {
-                            let d = del(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
-                            self.work[j] = d; // the perturbation, kept until the columns are filled
-                            self.y[j] += d;
-                            self.yp[j] += cj * d;
-                        }
-                        self.stats.function_evals += 1;
-                        let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
-                        for &j in group {
-                            let d = self.work[j];
-                            self.y[j] -= d;
-                            self.yp[j] -= cj * d;
-                            if r.is_ok() {
-                                for &i in &sp.rows[j] {
-                                    self.lu.a[(i, j)] = (self.e[i] - self.delta[i]) / d;
-                                }
-                            }
-                        }
-                        r?;
-                    }
-                } else {
-                    for j in 0..n {
-                        let d = del(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
-                        let (ys, yps) = (self.y[j], self.yp[j]);
-                        self.y[j] += d;
-                        self.yp[j] += cj * d;
-                        self.stats.function_evals += 1;
-                        let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
-                        self.y[j] = ys;
-                        self.yp[j] = yps;
-                        r?;
-                        for i in 0..n {
-                            self.lu.a[(i, j)] = (self.e[i] - self.delta[i]) / d;
-                        }
-                    }
-                }
-            }
+            None => self.difference_matrix(sys)?,
         }
         self.stats.factorizations += 1;
         Ok(self.lu.factor())
+    }
+
+    /// The iteration matrix by finite differences from the residual at the
+    /// predicted point (in `delta`): the columns of each group of the
+    /// system's sparsity pattern perturbed together, or one column per
+    /// evaluation when it has none ([`Bdf::difference_columns`]).
+    fn difference_matrix<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SystemError> {
+        let Some(sp) = &self.sparsity else {
+            return self.difference_columns(sys);
+        };
+        let (t, cj) = (self.t, self.cj);
+        self.lu.a.fill(0.0);
+        for group in &sp.groups {
+            for &j in group {
+                let d = perturbation(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
+                self.work[j] = d; // the perturbation, kept until the columns are filled
+                self.y[j] += d;
+                self.yp[j] += cj * d;
+            }
+            self.stats.function_evals += 1;
+            let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
+            for &j in group {
+                let d = self.work[j];
+                self.y[j] -= d;
+                self.yp[j] -= cj * d;
+                if r.is_ok() {
+                    for &i in &sp.rows[j] {
+                        self.lu.a[(i, j)] = (self.e[i] - self.delta[i]) / d;
+                    }
+                }
+            }
+            r?;
+        }
+        Ok(())
+    }
+
+    /// The iteration matrix by finite differences, one column per residual
+    /// evaluation.
+    fn difference_columns<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SystemError> {
+        let (t, cj, n) = (self.t, self.cj, self.n);
+        for j in 0..n {
+            let d = perturbation(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
+            let (ys, yps) = (self.y[j], self.yp[j]);
+            self.y[j] += d;
+            self.yp[j] += cj * d;
+            self.stats.function_evals += 1;
+            let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
+            self.y[j] = ys;
+            self.yp[j] = yps;
+            r?;
+            for i in 0..n {
+                self.lu.a[(i, j)] = (self.e[i] - self.delta[i]) / d;
+            }
+        }
+        Ok(())
     }
 
     /// The first step's size and differences. The size: DASSL's
@@ -369,327 +376,436 @@ impl Bdf {
         self.first_step = false;
     }
 
-    /// One step attempt loop (DASSL's DDASTP), from `self.t` with `self.h`
-    /// and `self.k`; on success the differences are updated for the next
-    /// step.
+    /// One step (DASSL's DDASTP) from `self.t` with `self.h` and `self.k`:
+    /// attempts until one converges and passes the error test, each failed
+    /// attempt undone and retried shorter; on success the order and step
+    /// of the next step are chosen and the differences updated.
     fn advance<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), IntegrateError> {
-        let n = self.n;
-        let maxord = self.opts.max_order;
         let t_old = self.t;
-        let (mut nef, mut ncf, mut nsf) = (0usize, 0usize, 0usize);
-        let mut last_reason: Option<String> = None;
+        let mut failures = Failures::default();
         loop {
-            // ---- block 2: coefficients of this step ----
-            let k = self.k;
-            let kp1 = k + 1;
-            if self.h != self.h_old || k != self.k_old {
-                self.ns = 0;
-            }
-            self.ns = (self.ns + 1).min(self.k_old + 2);
-            let ns = self.ns;
-            if kp1 >= ns {
-                self.beta[0] = 1.0;
-                self.alpha[0] = 1.0;
-                self.gamma[0] = 0.0;
-                self.sigma[0] = 1.0;
-                let mut temp1 = self.h;
-                for i in 1..kp1 {
-                    let temp2 = self.psi[i - 1];
-                    self.psi[i - 1] = temp1;
-                    self.beta[i] = self.beta[i - 1] * self.psi[i - 1] / temp2;
-                    temp1 = temp2 + self.h;
-                    self.alpha[i] = self.h / temp1;
-                    self.sigma[i] = i as f64 * self.sigma[i - 1] * self.alpha[i];
-                    self.gamma[i] = self.gamma[i - 1] + self.alpha[i - 1] / self.h;
-                }
-                self.psi[kp1 - 1] = temp1;
-            }
-            let mut alphas = 0.0;
-            let mut alpha0 = 0.0;
-            for i in 0..k {
-                alphas -= 1.0 / (i + 1) as f64;
-                alpha0 -= self.alpha[i];
-            }
-            let cj_last = self.cj;
-            self.cj = -alphas / self.h;
-            let ck = (self.alpha[k] + alphas - alpha0).abs().max(self.alpha[k]);
-            let ratio = self.cj / self.cj_old;
-            let lo = (1.0 - XRATE) / (1.0 + XRATE);
-            if ratio < lo || ratio > 1.0 / lo {
-                self.matrix = Matrix::Stale;
-            }
-            if self.cj != cj_last {
-                self.s = 100.0;
-            }
-            // φ → φ*
-            for j in ns..kp1 {
-                let b = self.beta[j];
-                for v in self.phi[j].iter_mut() {
-                    *v *= b;
-                }
-            }
+            self.set_step_coefficients();
+            let ck = self.set_leading_coefficient();
+            self.scale_differences();
             self.t = t_old + self.h;
-            let scale = self.opts.algebraic == AlgebraicErrors::ScaledByStep;
-            for i in 0..n {
-                self.we[i] = if scale && self.algebraic[i] { self.wt[i] / self.h } else { self.wt[i] };
-            }
+            self.set_test_weights();
+            let failure = match self.correct(sys, &mut failures) {
+                Correction::Converged => {
+                    let estimates = self.estimate_errors(ck);
+                    if estimates.passed {
+                        self.accept(estimates);
+                        return Ok(());
+                    }
+                    Failure::ErrorTest(estimates)
+                }
+                Correction::Singular => Failure::Singular,
+                Correction::Failed(Some(SystemError::Stop(message))) => {
+                    self.t = t_old;
+                    self.restore();
+                    return Err(IntegrateError::System { t: t_old + self.h, message });
+                }
+                Correction::Failed(reason) => Failure::Convergence(reason),
+            };
+            self.reject(t_old, failure, &mut failures)?;
+        }
+    }
 
-            // ---- block 3: predict, then correct by modified Newton ----
-            let mut converged;
-            let mut singular = false;
-            let mut illegal: Option<SystemError> = None;
-            loop {
-                for i in 0..n {
-                    self.y[i] = self.phi[0][i];
-                    self.yp[i] = 0.0;
-                }
-                for j in 1..kp1 {
-                    let g = self.gamma[j];
-                    for i in 0..n {
-                        let p = self.phi[j][i];
-                        self.y[i] += p;
-                        self.yp[i] += g * p;
-                    }
-                }
-                let pnorm = wrms(&self.y, &self.wt, &[]);
-                converged = true;
-                self.stats.function_evals += 1;
-                if let Err(e) = sys.residual(self.t, &self.y, &self.yp, &mut self.delta) {
-                    illegal = Some(e);
-                    converged = false;
-                    break;
-                }
-                if self.matrix == Matrix::Stale {
-                    self.matrix = Matrix::Fresh;
-                    self.cj_old = self.cj;
-                    self.s = 100.0;
-                    match self.form_matrix(sys) {
-                        Err(e) => {
-                            illegal = Some(e);
-                            converged = false;
-                            break;
-                        }
-                        Ok(false) => {
-                            singular = true;
-                            converged = false;
-                            break;
-                        }
-                        Ok(true) => nsf = 0,
-                    }
-                }
-                self.e.fill(0.0);
-                let mut m = 0usize;
-                let mut oldnrm = 1.0;
-                let mut diverged = false;
-                loop {
-                    self.stats.newton_iterations += 1;
-                    let scale = 2.0 / (1.0 + self.cj / self.cj_old);
-                    for d in self.delta.iter_mut() {
-                        *d *= scale;
-                    }
-                    self.lu.solve(&mut self.delta);
-                    for i in 0..n {
-                        let d = self.delta[i];
-                        self.y[i] -= d;
-                        self.e[i] -= d;
-                        self.yp[i] -= self.cj * d;
-                    }
-                    let delnrm = wrms(&self.delta, &self.wt, &[]);
-                    if !delnrm.is_finite() {
-                        diverged = true;
-                        break;
-                    }
-                    if delnrm <= 100.0 * f64::EPSILON * pnorm {
-                        break;
-                    }
-                    if m > 0 {
-                        let rate = (delnrm / oldnrm).powf(1.0 / m as f64);
-                        if rate > 0.9 {
-                            diverged = true;
-                            break;
-                        }
-                        self.s = rate / (1.0 - rate);
-                    } else {
-                        oldnrm = delnrm;
-                    }
-                    if self.s * delnrm <= 0.33 {
-                        break;
-                    }
-                    m += 1;
-                    if m >= self.opts.max_newton_iterations {
-                        diverged = true;
-                        break;
-                    }
-                    self.stats.function_evals += 1;
-                    if let Err(e) = sys.residual(self.t, &self.y, &self.yp, &mut self.delta) {
-                        illegal = Some(e);
-                        diverged = true;
-                        break;
-                    }
-                }
-                if !diverged {
-                    break;
-                }
-                if self.matrix == Matrix::Fresh || illegal.is_some() {
-                    converged = false;
-                    break;
-                }
-                // retry with a fresh matrix
-                self.matrix = Matrix::Stale;
+    /// The coefficients ψ, α, β, γ and σ of this step from the history's
+    /// step sizes (DASSL's block 2); kept as they are once the step and
+    /// order have stayed constant for `k + 1` steps (`ns > k + 1`).
+    fn set_step_coefficients(&mut self) {
+        let k = self.k;
+        let kp1 = k + 1;
+        if self.h != self.h_old || k != self.k_old {
+            self.ns = 0;
+        }
+        self.ns = (self.ns + 1).min(self.k_old + 2);
+        let ns = self.ns;
+        if kp1 >= ns {
+            self.beta[0] = 1.0;
+            self.alpha[0] = 1.0;
+            self.gamma[0] = 0.0;
+            self.sigma[0] = 1.0;
+            let mut temp1 = self.h;
+            for i in 1..kp1 {
+                let temp2 = self.psi[i - 1];
+                self.psi[i - 1] = temp1;
+                self.beta[i] = self.beta[i - 1] * self.psi[i - 1] / temp2;
+                temp1 = temp2 + self.h;
+                self.alpha[i] = self.h / temp1;
+                self.sigma[i] = i as f64 * self.sigma[i - 1] * self.alpha[i];
+                self.gamma[i] = self.gamma[i - 1] + self.alpha[i - 1] / self.h;
             }
-            self.matrix = if self.matrix == Matrix::Stale { Matrix::Stale } else { Matrix::Old };
-            if let Some(SystemError::Stop(message)) = &illegal {
-                self.t = t_old;
-                self.restore(kp1, ns);
-                return Err(IntegrateError::System { t: t_old + self.h, message: message.clone() });
-            }
+            self.psi[kp1 - 1] = temp1;
+        }
+    }
 
-            // ---- block 4: error estimates at orders k, k−1, k−2 ----
-            let mut knew = k;
-            let mut est = 0.0;
-            let (mut terk, mut terkm1, mut erkm1) = (0.0, 0.0, 0.0);
-            let mut ok = false;
-            if converged {
-                let tested = &self.tested;
-                let enorm = wrms(&self.e, &self.we, tested);
-                let erk = self.sigma[k] * enorm;
-                terk = (k + 1) as f64 * erk;
-                est = erk;
-                if k != 1 {
-                    for i in 0..n {
-                        self.delta[i] = self.phi[k][i] + self.e[i];
-                    }
-                    erkm1 = self.sigma[k - 1] * wrms(&self.delta, &self.we, tested);
-                    terkm1 = k as f64 * erkm1;
-                    let lower = if k > 2 {
-                        for i in 0..n {
-                            self.delta[i] += self.phi[k - 1][i];
-                        }
-                        let erkm2 = self.sigma[k - 2] * wrms(&self.delta, &self.we, tested);
-                        let terkm2 = (k - 1) as f64 * erkm2;
-                        terkm1.max(terkm2) <= terk
-                    } else {
-                        terkm1 <= 0.5 * terk
-                    };
-                    if lower {
-                        knew = k - 1;
-                        est = erkm1;
-                    }
-                }
-                ok = ck * enorm <= 1.0;
-            }
+    /// The leading coefficient `c_j = −α_s / h` of this step; marks the
+    /// iteration matrix stale when `c_j` has moved out of the range the
+    /// matrix may be reused over (XRATE), and resets the convergence-rate
+    /// factor when it changed. Returns the error constant `c_k`.
+    fn set_leading_coefficient(&mut self) -> f64 {
+        let k = self.k;
+        let mut alphas = 0.0;
+        let mut alpha0 = 0.0;
+        for i in 0..k {
+            alphas -= 1.0 / (i + 1) as f64;
+            alpha0 -= self.alpha[i];
+        }
+        let cj_last = self.cj;
+        self.cj = -alphas / self.h;
+        let ck = (self.alpha[k] + alphas - alpha0).abs().max(self.alpha[k]);
+        let ratio = self.cj / self.cj_old;
+        let lo = (1.0 - XRATE) / (1.0 + XRATE);
+        if ratio < lo || ratio > 1.0 / lo {
+            self.matrix = Matrix::Stale;
+        }
+        if self.cj != cj_last {
+            self.s = 100.0;
+        }
+        ck
+    }
 
-            if ok {
-                // ---- block 5: success; next order and step ----
-                let kdiff = k as isize - self.k_old as isize;
-                self.k_old = k;
-                self.h_old = self.h;
-                self.stats.accepted(self.t, self.h, k);
-                if knew + 1 == k || k == maxord {
-                    self.start_up = false;
-                }
-                if self.start_up {
-                    self.k = kp1;
-                    self.h *= 2.0;
-                } else {
-                    let mut lower = knew + 1 == k;
-                    if !lower && k != maxord && kp1 < ns && kdiff != 1 {
-                        for i in 0..n {
-                            self.delta[i] = self.e[i] - self.phi[kp1][i];
-                        }
-                        let erkp1 = wrms(&self.delta, &self.we, &self.tested) / (k + 2) as f64;
-                        let terkp1 = (k + 2) as f64 * erkp1;
-                        if k > 1 {
-                            if terkm1 <= terk.min(terkp1) {
-                                lower = true;
-                            } else if !(terkp1 >= terk || k == maxord) {
-                                self.k = kp1;
-                                est = erkp1;
-                            }
-                        } else if terkp1 < 0.5 * terk {
-                            self.k = kp1;
-                            est = erkp1;
-                        }
-                    }
-                    if lower {
-                        self.k = k - 1;
-                        est = erkm1;
-                    }
-                    let r = (2.0 * est + 1e-4).powf(-1.0 / (self.k + 1) as f64);
-                    if r >= 2.0 {
-                        self.h *= 2.0;
-                    } else if r <= 1.0 {
-                        self.h *= r.clamp(0.5, 0.9);
-                    }
-                }
-                self.h = self.h.min(self.opts.h_max);
-                // update the differences
-                if k != maxord {
-                    self.phi[kp1].copy_from_slice(&self.e);
-                }
-                for i in 0..n {
-                    self.phi[k][i] += self.e[i];
-                }
-                for j in (0..k).rev() {
-                    let (lo, hi) = self.phi.split_at_mut(j + 1);
-                    for (a, b) in lo[j].iter_mut().zip(&hi[0]) {
-                        *a += b;
-                    }
-                }
-                return Ok(());
-            }
-
-            // ---- block 6: failure; restore, shrink, retry ----
-            self.start_up = false;
-            self.t = t_old;
-            self.restore(kp1, ns);
-            if converged {
-                nef += 1;
-                self.stats.rejected_steps += 1;
-                if nef == 1 {
-                    self.k = knew;
-                    let r = 0.9 * (2.0 * est + 1e-4).powf(-1.0 / (self.k + 1) as f64);
-                    self.h *= r.clamp(0.25, 0.9);
-                } else if nef == 2 {
-                    self.k = knew;
-                    self.h *= 0.25;
-                } else {
-                    self.k = 1;
-                    self.h *= 0.25;
-                }
-                if nef > 20 {
-                    return Err(IntegrateError::ErrorTest { t: t_old, h: self.h, failures: nef });
-                }
-            } else {
-                self.stats.convergence_failures += 1;
-                if singular {
-                    nsf += 1;
-                    self.h *= 0.25;
-                    if nsf >= 3 {
-                        return Err(IntegrateError::Singular { t: t_old, h: self.h });
-                    }
-                } else {
-                    ncf += 1;
-                    last_reason = illegal.map(|e| e.message().to_string()).or(last_reason);
-                    self.h *= 0.25;
-                    if ncf >= 10 {
-                        return Err(IntegrateError::Convergence { t: t_old, h: self.h, failures: ncf, last_reason });
-                    }
-                }
-            }
-            if self.h.abs() < self.h_min {
-                return Err(IntegrateError::StepTooSmall {
-                    t: t_old,
-                    h: self.h,
-                    h_min: self.h_min,
-                    reason: last_reason,
-                });
+    /// φ → φ*: the differences that the new spacing changes, scaled by β.
+    fn scale_differences(&mut self) {
+        for j in self.ns..self.k + 1 {
+            let b = self.beta[j];
+            for v in self.phi[j].iter_mut() {
+                *v *= b;
             }
         }
     }
 
-    /// Undoes φ → φ* and the ψ update of a failed attempt.
-    fn restore(&mut self, kp1: usize, ns: usize) {
+    /// The weights of this step's error test: the error weights, divided
+    /// by `h` for the algebraic components under
+    /// [`AlgebraicErrors::ScaledByStep`] (their estimates count times `h`).
+    fn set_test_weights(&mut self) {
+        let scale = self.opts.algebraic == AlgebraicErrors::ScaledByStep;
+        for i in 0..self.n {
+            self.we[i] = if scale && self.algebraic[i] { self.wt[i] / self.h } else { self.wt[i] };
+        }
+    }
+
+    /// The predictor: `y⁽⁰⁾ = Σ_{j≤k} φ*_j`, `ẏ⁽⁰⁾ = Σ γ_j φ*_j`.
+    fn predict(&mut self) {
+        let n = self.n;
+        for i in 0..n {
+            self.y[i] = self.phi[0][i];
+            self.yp[i] = 0.0;
+        }
+        for j in 1..self.k + 1 {
+            let g = self.gamma[j];
+            for i in 0..n {
+                let p = self.phi[j][i];
+                self.y[i] += p;
+                self.yp[i] += g * p;
+            }
+        }
+    }
+
+    /// The corrector (DASSL's block 3): predicts, forms the iteration
+    /// matrix if it is stale, and iterates by modified Newton; when an
+    /// iteration with a matrix of an earlier step fails, once more from the
+    /// prediction with a fresh matrix. The correction is left in `e`.
+    fn correct<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, failures: &mut Failures) -> Correction {
+        let outcome = loop {
+            self.predict();
+            let pnorm = wrms(&self.y, &self.wt, &[]);
+            self.stats.function_evals += 1;
+            if let Err(e) = sys.residual(self.t, &self.y, &self.yp, &mut self.delta) {
+                break Correction::Failed(Some(e));
+            }
+            if self.matrix == Matrix::Stale {
+                self.matrix = Matrix::Fresh;
+                self.cj_old = self.cj;
+                self.s = 100.0;
+                match self.form_matrix(sys) {
+                    Err(e) => break Correction::Failed(Some(e)),
+                    Ok(false) => break Correction::Singular,
+                    Ok(true) => failures.singular = 0,
+                }
+            }
+            match self.newton(sys, pnorm) {
+                Newton::Converged => break Correction::Converged,
+                Newton::Refused(e) => break Correction::Failed(Some(e)),
+                Newton::Diverged if self.matrix == Matrix::Fresh => break Correction::Failed(None),
+                // retry with a fresh matrix
+                Newton::Diverged => self.matrix = Matrix::Stale,
+            }
+        };
+        self.matrix = if self.matrix == Matrix::Stale { Matrix::Stale } else { Matrix::Old };
+        outcome
+    }
+
+    /// The modified Newton iteration from the predicted point, whose
+    /// residual is in `delta`: converged when the correction is negligible
+    /// beside `pnorm = ‖y⁽⁰⁾‖` or the estimated remaining error
+    /// `ρ/(1−ρ) ‖δ‖` is at most 0.33; diverged at a non-finite correction,
+    /// a rate above 0.9, or the iteration limit.
+    fn newton<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, pnorm: f64) -> Newton {
+        self.e.fill(0.0);
+        let mut m = 0usize;
+        let mut oldnrm = 1.0;
+        loop {
+            self.stats.newton_iterations += 1;
+            let delnrm = self.newton_correction();
+            if !delnrm.is_finite() {
+                return Newton::Diverged;
+            }
+            if delnrm <= 100.0 * f64::EPSILON * pnorm {
+                return Newton::Converged;
+            }
+            if m > 0 {
+                let rate = (delnrm / oldnrm).powf(1.0 / m as f64);
+                if rate > 0.9 {
+                    return Newton::Diverged;
+                }
+                self.s = rate / (1.0 - rate);
+            } else {
+                oldnrm = delnrm;
+            }
+            if self.s * delnrm <= 0.33 {
+                return Newton::Converged;
+            }
+            m += 1;
+            if m >= self.opts.max_newton_iterations {
+                return Newton::Diverged;
+            }
+            self.stats.function_evals += 1;
+            if let Err(e) = sys.residual(self.t, &self.y, &self.yp, &mut self.delta) {
+                return Newton::Refused(e);
+            }
+        }
+    }
+
+    /// One Newton correction: `δ = G⁻¹ r` for the residual `r` in `delta`
+    /// (scaled by `2/(1 + c_j/c_j,old)` for a matrix formed at another
+    /// `c_j`), taken from `y` and `e`, and `c_j δ` from `ẏ`; returns the
+    /// norm of `δ`.
+    fn newton_correction(&mut self) -> f64 {
+        let scale = 2.0 / (1.0 + self.cj / self.cj_old);
+        for d in self.delta.iter_mut() {
+            *d *= scale;
+        }
+        self.lu.solve(&mut self.delta);
+        for i in 0..self.n {
+            let d = self.delta[i];
+            self.y[i] -= d;
+            self.e[i] -= d;
+            self.yp[i] -= self.cj * d;
+        }
+        wrms(&self.delta, &self.wt, &[])
+    }
+
+    /// The error test of a converged attempt (DASSL's block 4): the local
+    /// error `c_k ‖e‖`, and the estimates at orders k, k−1 and k−2 that
+    /// say whether order k − 1 would do better.
+    fn estimate_errors(&mut self, ck: f64) -> ErrorEstimates {
+        let (n, k) = (self.n, self.k);
+        let mut knew = k;
+        let (mut terkm1, mut erkm1) = (0.0, 0.0);
+        let tested = &self.tested;
+        let enorm = wrms(&self.e, &self.we, tested);
+        let erk = self.sigma[k] * enorm;
+        let terk = (k + 1) as f64 * erk;
+        let mut est = erk;
+        if k != 1 {
+            for i in 0..n {
+                self.delta[i] = self.phi[k][i] + self.e[i];
+            }
+            erkm1 = self.sigma[k - 1] * wrms(&self.delta, &self.we, tested);
+            terkm1 = k as f64 * erkm1;
+            let lower = if k > 2 {
+                for i in 0..n {
+                    self.delta[i] += self.phi[k - 1][i];
+                }
+                let erkm2 = self.sigma[k - 2] * wrms(&self.delta, &self.we, tested);
+                let terkm2 = (k - 1) as f64 * erkm2;
+                terkm1.max(terkm2) <= terk
+            } else {
+                terkm1 <= 0.5 * terk
+            };
+            if lower {
+                knew = k - 1;
+                est = erkm1;
+            }
+        }
+        ErrorEstimates { knew, est, terk, terkm1, erkm1, passed: ck * enorm <= 1.0 }
+    }
+
+    /// A step that passed the error test (DASSL's block 5): recorded, the
+    /// next order and step chosen (at start-up, one order higher and twice
+    /// the step), at most `h_max`, and the differences updated.
+    fn accept(&mut self, estimates: ErrorEstimates) {
+        let k = self.k;
+        let kdiff = k as isize - self.k_old as isize;
+        self.k_old = k;
+        self.h_old = self.h;
+        self.stats.accepted(self.t, self.h, k);
+        if estimates.knew + 1 == k || k == self.opts.max_order {
+            self.start_up = false;
+        }
+        if self.start_up {
+            self.k = k + 1;
+            self.h *= 2.0;
+        } else {
+            self.select_order_and_step(k, kdiff, estimates);
+        }
+        self.h = self.h.min(self.opts.h_max);
+        self.update_differences(k);
+    }
+
+    /// The order and step after an accepted step at order `k` (`kdiff`:
+    /// its change from the step before): one lower when the error terms
+    /// say so; one higher when the estimate at k + 1 (formed only after
+    /// k + 1 steps of constant step and order, and not right after a
+    /// raise) is smaller; then the step from the estimate at the new order,
+    /// doubled, kept, or shrunk by a factor in [0.5, 0.9].
+    fn select_order_and_step(&mut self, k: usize, kdiff: isize, estimates: ErrorEstimates) {
+        let (n, kp1, maxord) = (self.n, k + 1, self.opts.max_order);
+        let ErrorEstimates { knew, mut est, terk, terkm1, erkm1, .. } = estimates;
+        let mut lower = knew + 1 == k;
+        if !lower && k != maxord && kp1 < self.ns && kdiff != 1 {
+            for i in 0..n {
+                self.delta[i] = self.e[i] - self.phi[kp1][i];
+            }
+            let erkp1 = wrms(&self.delta, &self.we, &self.tested) / (k + 2) as f64;
+            let terkp1 = (k + 2) as f64 * erkp1;
+            if k > 1 {
+                if terkm1 <= terk.min(terkp1) {
+                    lower = true;
+                } else if !(terkp1 >= terk || k == maxord) {
+                    self.k = kp1;
+                    est = erkp1;
+                }
+            } else if terkp1 < 0.5 * terk {
+                self.k = kp1;
+                est = erkp1;
+            }
+        }
+        if lower {
+            self.k = k - 1;
+            est = erkm1;
+        }
+        let r = (2.0 * est + 1e-4).powf(-1.0 / (self.k + 1) as f64);
+        if r >= 2.0 {
+            self.h *= 2.0;
+        } else if r <= 1.0 {
+            self.h *= r.clamp(0.5, 0.9);
+        }
+    }
+
+    /// The differences after an accepted step at order `k`: `φ_{k+1} = e`
+    /// (below the highest order), `φ_k += e`, then `φ_j += φ_{j+1}` for
+    /// `j = k−1 … 0`.
+    fn update_differences(&mut self, k: usize) {
+        if k != self.opts.max_order {
+            self.phi[k + 1].copy_from_slice(&self.e);
+        }
+        for i in 0..self.n {
+            self.phi[k][i] += self.e[i];
+        }
+        for j in (0..k).rev() {
+            let (lo, hi) = self.phi.split_at_mut(j + 1);
+            for (a, b) in lo[j].iter_mut().zip(&hi[0]) {
+                *a += b;
+            }
+        }
+    }
+
+    /// A failed attempt (DASSL's block 6): undone, then the step shrunk
+    /// (and perhaps the order lowered) by the kind of failure; an error
+    /// when failures repeat too often or the step falls below `h_min`.
+    fn reject(&mut self, t_old: f64, failure: Failure, failures: &mut Failures) -> Result<(), IntegrateError> {
+        self.start_up = false;
+        self.t = t_old;
+        self.restore();
+        match failure {
+            Failure::ErrorTest(estimates) => self.retry_after_error_test(t_old, estimates, failures)?,
+            Failure::Singular => self.retry_after_singular_matrix(t_old, failures)?,
+            Failure::Convergence(reason) => self.retry_after_convergence_failure(t_old, reason, failures)?,
+        }
+        if self.h.abs() < self.h_min {
+            return Err(IntegrateError::StepTooSmall {
+                t: t_old,
+                h: self.h,
+                h_min: self.h_min,
+                reason: failures.last_reason.take(),
+            });
+        }
+        Ok(())
+    }
+
+    /// After a failed error test: the first time, the order the estimates
+    /// favour and the step from its estimate (a factor in [0.25, 0.9]); the
+    /// second, that order and a quarter of the step; then order 1 and a
+    /// quarter of the step. An error after 20 failures.
+    fn retry_after_error_test(
+        &mut self,
+        t_old: f64,
+        estimates: ErrorEstimates,
+        failures: &mut Failures,
+    ) -> Result<(), IntegrateError> {
+        failures.error_test += 1;
+        let nef = failures.error_test;
+        self.stats.rejected_steps += 1;
+        if nef == 1 {
+            self.k = estimates.knew;
+            let r = 0.9 * (2.0 * estimates.est + 1e-4).powf(-1.0 / (self.k + 1) as f64);
+            self.h *= r.clamp(0.25, 0.9);
+        } else if nef == 2 {
+            self.k = estimates.knew;
+            self.h *= 0.25;
+        } else {
+            self.k = 1;
+            self.h *= 0.25;
+        }
+        if nef > 20 {
+            return Err(IntegrateError::ErrorTest { t: t_old, h: self.h, failures: nef });
+        }
+        Ok(())
+    }
+
+    /// After a singular iteration matrix: a quarter of the step; an error
+    /// at the third in a row.
+    fn retry_after_singular_matrix(&mut self, t_old: f64, failures: &mut Failures) -> Result<(), IntegrateError> {
+        self.stats.convergence_failures += 1;
+        failures.singular += 1;
+        self.h *= 0.25;
+        if failures.singular >= 3 {
+            return Err(IntegrateError::Singular { t: t_old, h: self.h });
+        }
+        Ok(())
+    }
+
+    /// After the corrector failed to converge (or the system refused a
+    /// point, `reason`): a quarter of the step; an error after 10 failures,
+    /// with the system's last reason.
+    fn retry_after_convergence_failure(
+        &mut self,
+        t_old: f64,
+        reason: Option<SystemError>,
+        failures: &mut Failures,
+    ) -> Result<(), IntegrateError> {
+        self.stats.convergence_failures += 1;
+        failures.convergence += 1;
+        failures.last_reason = reason.map(|e| e.message().to_string()).or(failures.last_reason.take());
+        self.h *= 0.25;
+        if failures.convergence >= 10 {
+            return Err(IntegrateError::Convergence {
+                t: t_old,
+                h: self.h,
+                failures: failures.convergence,
+                last_reason: failures.last_reason.take(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Undoes φ → φ* and the ψ update of a failed attempt at order
+    /// `self.k`.
+    fn restore(&mut self) {
+        let (kp1, ns) = (self.k + 1, self.ns);
         for j in ns..kp1 {
             let b = 1.0 / self.beta[j];
             for v in self.phi[j].iter_mut() {
@@ -700,6 +816,73 @@ impl Bdf {
             self.psi[i - 1] = self.psi[i] - self.h;
         }
     }
+}
+
+/// The finite-difference perturbation of a component, as DASSL's DDAJAC:
+/// `sqrt(u) · max(|y|, |h ẏ|, w)` with the sign of `h ẏ`, as the
+/// difference it makes to `y` in floating point (`w` is at least the
+/// typical magnitude).
+fn perturbation(y: f64, yp: f64, w: f64, h: f64) -> f64 {
+    let squr = f64::EPSILON.sqrt();
+    let d = squr * y.abs().max((h * yp).abs()).max(w);
+    let d = if h * yp < 0.0 { -d } else { d };
+    (y + d) - y
+}
+
+/// How the corrector ended.
+enum Correction {
+    Converged,
+    /// The iteration matrix is singular.
+    Singular,
+    /// No convergence; the system's error when it refused a point.
+    Failed(Option<SystemError>),
+}
+
+/// How a Newton iteration ended.
+enum Newton {
+    Converged,
+    /// Diverging, too slow, or out of iterations.
+    Diverged,
+    /// The system refused an iterate.
+    Refused(SystemError),
+}
+
+/// The error estimates of a converged attempt (DASSL's ERK, TERK, …).
+#[derive(Clone, Copy)]
+struct ErrorEstimates {
+    /// The order the estimates favour: k, or k − 1.
+    knew: usize,
+    /// The error estimate at that order.
+    est: f64,
+    /// The error term `(k+1) σ_k ‖e‖` at order k.
+    terk: f64,
+    /// The error term at order k − 1 (0 at order 1).
+    terkm1: f64,
+    /// The error estimate at order k − 1 (0 at order 1).
+    erkm1: f64,
+    /// Whether the local error passes the test, `c_k ‖e‖ ≤ 1`.
+    passed: bool,
+}
+
+/// Why an attempt failed.
+enum Failure {
+    /// The local error test, with the attempt's estimates.
+    ErrorTest(ErrorEstimates),
+    /// A singular iteration matrix.
+    Singular,
+    /// The corrector did not converge; the system's error when it refused
+    /// a point.
+    Convergence(Option<SystemError>),
+}
+
+/// The failed attempts of one step (DASSL's NEF, NCF and NSF), and why
+/// the system last refused a point.
+#[derive(Default)]
+struct Failures {
+    error_test: usize,
+    convergence: usize,
+    singular: usize,
+    last_reason: Option<String>,
 }
 
 /// The interpolating polynomial of the last step at `t_out` (DASSL's

@@ -2,11 +2,18 @@
 //! 1980) with its fourth-order continuous extension and the PI step-size
 //! controller of Hairer, Nørsett & Wanner (*Solving ODEs I*, §II.4–II.6,
 //! the DOPRI5 code).
+//!
+//! For ODEs `ẏ = f(t, y)`: each step evaluates the seven stages (the last
+//! is the next step's first), advances with the fifth-order solution, and
+//! takes its difference to the embedded fourth-order one as the local error
+//! estimate. Dense output: Hairer's fourth-order continuous extension
+//! (CONTD5) of the last step, made to end on the projected state when the
+//! system projects.
 
 use super::events::EventState;
 use super::{
-    IntegrateError, Integrator, IntegratorState, OdeSystem, Stats, StepReport, SystemError, Tolerances, check_positive,
-    check_state, check_stop,
+    EventHit, IntegrateError, Integrator, IntegratorState, OdeSystem, Stats, StepReport, SystemError, Tolerances,
+    check_positive, check_state, check_stop,
 };
 
 /// Settings of [`Dopri5`].
@@ -65,6 +72,15 @@ const D4: f64 = -10690763975.0 / 1880347072.0;
 const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
+
+// PI step-size control (Hairer's DOPRI5): β, the exponent 1/5 − 0.75 β,
+// the safety factor, and the bounds 1/FAC1, 1/FAC2 on the step ratio's
+// inverse
+const BETA: f64 = 0.04;
+const EXPO1: f64 = 0.2 - BETA * 0.75;
+const SAFE: f64 = 0.9;
+const FACC1: f64 = 1.0 / 0.2;
+const FACC2: f64 = 1.0 / 10.0;
 
 /// The Dormand–Prince integrator. Create with [`Dopri5::new`], then
 /// [`Integrator::init`].
@@ -181,6 +197,170 @@ impl Dopri5 {
         let h1 = if der12 <= 1e-15 { (h * 1e-3).max(1e-6) } else { (0.01 / der12).powf(1.0 / 5.0) };
         Ok((100.0 * h).min(h1).min(self.opts.h_max).min(t_stop - self.t))
     }
+
+    /// The size of the next attempt: the step, cut to end at the stop time
+    /// (and stretched onto it rather than leaving a sliver); an error when
+    /// it is below `h_min`.
+    fn attempt_size(&mut self, t_stop: f64) -> Result<f64, IntegrateError> {
+        let h_min = (4.0 * f64::EPSILON * self.t.abs()).max(f64::MIN_POSITIVE);
+        let mut h = self.h.min(t_stop - self.t);
+        // stretch onto the stop time instead of leaving a sliver
+        if t_stop - (self.t + h) < 1e-10 * h {
+            h = t_stop - self.t;
+        }
+        if h < h_min {
+            return Err(IntegrateError::StepTooSmall { t: self.t, h, h_min, reason: self.illegal.take() });
+        }
+        Ok(h)
+    }
+
+    /// The stages `k2 … k7` of a step of size `h` from `(t, y)` (`k1 =
+    /// f(t, y)` is there already) and the fifth-order solution `y_new`, at
+    /// which `k7` is evaluated (first same as last).
+    fn evaluate_stages<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> Result<(), IntegrateError> {
+        let n = self.y.len();
+        let t = self.t;
+        let y = &self.y;
+        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
+        let st = &mut self.stage;
+        let stats = &mut self.stats;
+        let illegal = &mut self.illegal;
+        for i in 0..n {
+            st[i] = y[i] + h * A21 * k1[i];
+        }
+        Self::stage(stats, illegal, sys, t + C2 * h, st, k2)?;
+        for i in 0..n {
+            st[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        Self::stage(stats, illegal, sys, t + C3 * h, st, k3)?;
+        for i in 0..n {
+            st[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        Self::stage(stats, illegal, sys, t + C4 * h, st, k4)?;
+        for i in 0..n {
+            st[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        Self::stage(stats, illegal, sys, t + C5 * h, st, k5)?;
+        for i in 0..n {
+            st[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        Self::stage(stats, illegal, sys, t + h, st, k6)?;
+        let yn = &mut self.y_new;
+        for i in 0..n {
+            yn[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        Self::stage(stats, illegal, sys, t + h, yn, k7)?;
+        Ok(())
+    }
+
+    /// The local error of the step of size `h`: the RMS norm of the
+    /// difference of the fifth- and fourth-order solutions, scaled by
+    /// `atol + rtol · max(|y|, |y_new|)` (non-finite when a stage was).
+    fn error_norm(&self, h: f64) -> f64 {
+        let n = self.y.len();
+        let tol = &self.opts.tolerances;
+        let (y, yn) = (&self.y, &self.y_new);
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        let mut err = 0.0;
+        for i in 0..n {
+            let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let sk = tol.atol(i) + tol.rtol * y[i].abs().max(yn[i].abs());
+            err += (e / sk).powi(2);
+        }
+        (err / n.max(1) as f64).sqrt()
+    }
+
+    /// An accepted step of size `h` with error `err` (`fac11 = err^EXPO1`):
+    /// the next step chosen, the dense output of this one formed, and
+    /// `(t, y)` moved to its end (onto the stop time when within rounding),
+    /// `k7` becoming the next step's `k1`.
+    fn accept(&mut self, h: f64, err: f64, fac11: f64, t_stop: f64) {
+        let h_new = self.next_step_size(h, err, fac11);
+        self.illegal = None;
+        self.set_dense_output(h);
+        let t = self.t;
+        self.stats.accepted(t + h, h, 5);
+        self.t_prev = t;
+        self.t = if (t + h - t_stop).abs() <= 4.0 * f64::EPSILON * t_stop.abs().max(1.0) { t_stop } else { t + h };
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        let (kf, kl) = self.k.split_at_mut(6);
+        std::mem::swap(&mut kf[0], &mut kl[0]); // FSAL: k1 of the next step
+        self.h = h_new.min(self.opts.h_max);
+    }
+
+    /// PI control of the step after an accepted one of size `h` (as
+    /// Hairer's DOPRI5): `h / fac` with `fac` from this error and the last
+    /// accepted one, no larger than `h` right after a rejection.
+    fn next_step_size(&mut self, h: f64, err: f64, fac11: f64) -> f64 {
+        let fac = (fac11 / self.fac_old.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+        let mut h_new = h / fac;
+        self.fac_old = err.max(1e-4);
+        if self.rejected_last {
+            h_new = h_new.min(h);
+        }
+        self.rejected_last = false;
+        h_new
+    }
+
+    /// The continuous extension's coefficients of the step of size `h`
+    /// from `y` to `y_new` (Hairer's CONTD5 form).
+    fn set_dense_output(&mut self, h: f64) {
+        let n = self.y.len();
+        let (y, yn) = (&self.y, &self.y_new);
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        for i in 0..n {
+            let ydiff = yn[i] - y[i];
+            let bspl = h * k1[i] - ydiff;
+            self.rcont[0][i] = y[i];
+            self.rcont[1][i] = ydiff;
+            self.rcont[2][i] = bspl;
+            self.rcont[3][i] = ydiff - h * k7[i] - bspl;
+            self.rcont[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
+    }
+
+    /// A rejected attempt: the step to retry with.
+    fn reject(&mut self, h_next: f64) {
+        self.stats.rejected_steps += 1;
+        self.h = h_next;
+        self.rejected_last = true;
+    }
+
+    /// The system's projection of the new state; when it moves the state,
+    /// the dense output is made to end on it and `k1` is re-evaluated.
+    fn project_state<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), IntegrateError> {
+        let n = self.y.len();
+        let projected = sys
+            .project(self.t, &mut self.y)
+            .map_err(|e| IntegrateError::System { t: self.t, message: e.message().to_string() })?;
+        if projected {
+            self.stats.projections += 1;
+            // the dense output ends on the projected state: the
+            // correction blends in linearly over the step
+            for i in 0..n {
+                self.rcont[1][i] = self.y[i] - self.rcont[0][i];
+            }
+            let (t, y, k0) = (self.t, &self.y, &mut self.k[0]);
+            Self::rhs(&mut self.stats, sys, t, y, k0)?;
+        }
+        Ok(())
+    }
+
+    /// The first event in the last step, located on its dense output.
+    fn locate_event<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Option<EventHit> {
+        if self.events.is_empty() {
+            return None;
+        }
+        let (t0, t1, rcont, interp) = (self.t_prev, self.t, &self.rcont, &mut self.interp);
+        let event = self.events.locate(t1, |te, g| {
+            dense(rcont, (te - t0) / (t1 - t0), interp);
+            sys.events(te, interp, g);
+        });
+        if event.is_some() {
+            self.stats.events += 1;
+        }
+        event
+    }
 }
 
 impl IntegratorState for Dopri5 {
@@ -263,127 +443,28 @@ impl<S: OdeSystem + ?Sized> Integrator<S> for Dopri5 {
             };
             self.h_first = false;
         }
-        let n = self.y.len();
-        let tol = self.opts.tolerances.clone();
-        let (beta, expo1, safe, facc1, facc2) = (0.04, 0.2 - 0.04 * 0.75, 0.9, 1.0 / 0.2, 1.0 / 10.0);
         let mut failures = 0usize;
         loop {
             if failures > 100 {
                 return Err(IntegrateError::ErrorTest { t: self.t, h: self.h, failures });
             }
-            let h_min = (4.0 * f64::EPSILON * self.t.abs()).max(f64::MIN_POSITIVE);
-            let mut h = self.h.min(t_stop - self.t);
-            // stretch onto the stop time instead of leaving a sliver
-            if t_stop - (self.t + h) < 1e-10 * h {
-                h = t_stop - self.t;
-            }
-            if h < h_min {
-                return Err(IntegrateError::StepTooSmall { t: self.t, h, h_min, reason: self.illegal.take() });
-            }
-            let t = self.t;
-            let y = &self.y;
-            let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-            let st = &mut self.stage;
-            let stats = &mut self.stats;
-            let illegal = &mut self.illegal;
-            for i in 0..n {
-                st[i] = y[i] + h * A21 * k1[i];
-            }
-            Self::stage(stats, illegal, sys, t + C2 * h, st, k2)?;
-            for i in 0..n {
-                st[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-            }
-            Self::stage(stats, illegal, sys, t + C3 * h, st, k3)?;
-            for i in 0..n {
-                st[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-            }
-            Self::stage(stats, illegal, sys, t + C4 * h, st, k4)?;
-            for i in 0..n {
-                st[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-            }
-            Self::stage(stats, illegal, sys, t + C5 * h, st, k5)?;
-            for i in 0..n {
-                st[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-            }
-            Self::stage(stats, illegal, sys, t + h, st, k6)?;
-            let yn = &mut self.y_new;
-            for i in 0..n {
-                yn[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-            }
-            Self::stage(stats, illegal, sys, t + h, yn, k7)?;
-            let mut err = 0.0;
-            for i in 0..n {
-                let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                let sk = tol.atol(i) + tol.rtol * y[i].abs().max(yn[i].abs());
-                err += (e / sk).powi(2);
-            }
-            let err = (err / n.max(1) as f64).sqrt();
+            let h = self.attempt_size(t_stop)?;
+            self.evaluate_stages(sys, h)?;
+            let err = self.error_norm(h);
             if !err.is_finite() {
-                self.stats.rejected_steps += 1;
+                self.reject(0.25 * h);
                 failures += 1;
-                self.h = 0.25 * h;
-                self.rejected_last = true;
                 continue;
             }
-            let fac11 = err.powf(expo1);
+            let fac11 = err.powf(EXPO1);
             if err <= 1.0 {
-                // accepted: PI control of the next step
-                let fac = (fac11 / self.fac_old.powf(beta) / safe).clamp(facc2, facc1);
-                let mut h_new = h / fac;
-                self.fac_old = err.max(1e-4);
-                if self.rejected_last {
-                    h_new = h_new.min(h);
-                }
-                self.rejected_last = false;
-                self.illegal = None;
-                for i in 0..n {
-                    let ydiff = yn[i] - y[i];
-                    let bspl = h * k1[i] - ydiff;
-                    self.rcont[0][i] = y[i];
-                    self.rcont[1][i] = ydiff;
-                    self.rcont[2][i] = bspl;
-                    self.rcont[3][i] = ydiff - h * k7[i] - bspl;
-                    self.rcont[4][i] =
-                        h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                }
-                self.stats.accepted(t + h, h, 5);
-                self.t_prev = t;
-                self.t =
-                    if (t + h - t_stop).abs() <= 4.0 * f64::EPSILON * t_stop.abs().max(1.0) { t_stop } else { t + h };
-                std::mem::swap(&mut self.y, &mut self.y_new);
-                let (kf, kl) = self.k.split_at_mut(6);
-                std::mem::swap(&mut kf[0], &mut kl[0]); // FSAL: k1 of the next step
-                self.h = h_new.min(self.opts.h_max);
-                let projected = sys
-                    .project(self.t, &mut self.y)
-                    .map_err(|e| IntegrateError::System { t: self.t, message: e.message().to_string() })?;
-                if projected {
-                    self.stats.projections += 1;
-                    // the dense output ends on the projected state: the
-                    // correction blends in linearly over the step
-                    for i in 0..n {
-                        self.rcont[1][i] = self.y[i] - self.rcont[0][i];
-                    }
-                    let (t, y, k0) = (self.t, &self.y, &mut self.k[0]);
-                    Self::rhs(&mut self.stats, sys, t, y, k0)?;
-                }
-                let mut event = None;
-                if !self.events.is_empty() {
-                    let (t0, t1, rcont, interp) = (self.t_prev, self.t, &self.rcont, &mut self.interp);
-                    event = self.events.locate(t1, |te, g| {
-                        dense(rcont, (te - t0) / (t1 - t0), interp);
-                        sys.events(te, interp, g);
-                    });
-                    if event.is_some() {
-                        self.stats.events += 1;
-                    }
-                }
+                self.accept(h, err, fac11, t_stop);
+                self.project_state(sys)?;
+                let event = self.locate_event(sys);
                 return Ok(StepReport { t: self.t, event });
             }
-            self.stats.rejected_steps += 1;
+            self.reject(h / FACC1.min(fac11 / SAFE));
             failures += 1;
-            self.h = h / facc1.min(fac11 / safe);
-            self.rejected_last = true;
         }
     }
 }
