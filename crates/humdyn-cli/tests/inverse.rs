@@ -7,7 +7,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{fails, repo, s, succeeds, tmp};
+use common::{data_dir, fails, s, succeeds, tmp};
 
 fn read(p: &std::path::Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
@@ -59,11 +59,7 @@ fn a_standing_subject_on_estimated_ground_reactions_carries_its_weight() {
 
 #[test]
 fn the_walking_trial_matches_opensim_through_the_command() {
-    let d = repo().join("../shared/data/opensim-gait10dof");
-    if !d.join("subject01.osim").exists() {
-        eprintln!("SKIPPED: no walking trial at {}", d.display());
-        return;
-    }
+    let Some(d) = data_dir() else { return };
     let out = tmp("walk_out");
     let p = |f: &str| d.join(f).to_str().unwrap().to_string();
     let (mot, grf, osim, id) =

@@ -279,12 +279,19 @@ def test_a_conservative_simulation_keeps_its_energy(body):
 
 
 def data_dir():
+    """The shared walking trial ($HUMDYN_DATA/opensim-gait10dof, else
+    ../shared/data/opensim-gait10dof beside the repository), as the Rust
+    tests find it: skipped when absent, except under CI (CI set, not empty,
+    0 or false), where the data are present by contract and the test fails."""
     import os
 
-    for d in [os.environ.get("HUMDYN_DATA"), REPO.parent / "shared" / "data"]:
-        if d and (pathlib.Path(d) / "opensim-gait10dof" / "subject01.osim").is_file():
-            return pathlib.Path(d) / "opensim-gait10dof"
-    pytest.skip("the public walking trial (../shared/data/opensim-gait10dof) is not here")
+    base = pathlib.Path(os.environ["HUMDYN_DATA"]) if os.environ.get("HUMDYN_DATA") else REPO.parent / "shared" / "data"
+    d = base / "opensim-gait10dof"
+    if (d / "subject01.osim").is_file():
+        return d
+    if os.environ.get("CI", "") not in ("", "0", "false"):
+        pytest.fail(f"the walking trial is not at {d} (CI has it by contract; set HUMDYN_DATA)")
+    pytest.skip(f"the walking trial is not at {d} (set HUMDYN_DATA)")
 
 
 def test_inverse_dynamics_of_the_walking_trial_matches_opensim():

@@ -689,11 +689,8 @@ fn trc_reads_missing_markers_trailing_tabs_crlf_and_short_headers() {
 
 #[test]
 fn trc_reads_the_walking_trial() {
-    let path = crate_dir().join("../../../shared/data/opensim-gait10dof/subject01_walk.trc");
-    if !path.exists() {
-        println!("skipped: {} is missing", path.display());
-        return;
-    }
+    let Some(dir) = common::data_dir() else { return };
+    let path = dir.join("subject01_walk.trc");
     let t = trc::read_file(&path).unwrap();
     println!(
         "{}: {} markers, {} frames at {} Hz, {:?}, t = {}..{} s",

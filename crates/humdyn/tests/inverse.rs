@@ -1,27 +1,13 @@
 //! Inverse dynamics of the public walking trial against OpenSim's own
-//! result (the data live outside the repository: see `data_dir`).
+//! result (the data live outside the repository: see `common::data_dir`;
+//! missing, they skip these tests, except under CI, where they fail them).
 
 use humdyn::inverse::Filter;
 use humdyn::inverse::trial::{Ground, Plates, osim_trial};
 use humdyn::io::{loads, osim, sto};
 mod common;
 
-use std::path::PathBuf;
-
-/// The walking trial's folder: `$HUMDYN_DATA/opensim-gait10dof`, or
-/// `../shared/data/opensim-gait10dof` beside the workspace.
-fn data_dir() -> Option<PathBuf> {
-    let base = std::env::var_os("HUMDYN_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
-    let d = base.join("opensim-gait10dof");
-    if d.join("subject01.osim").exists() {
-        Some(d)
-    } else {
-        eprintln!("SKIPPED: the walking trial is not at {} (set HUMDYN_DATA)", d.display());
-        None
-    }
-}
+use common::data_dir;
 
 #[test]
 fn subject_model_reproduces_opensim_inverse_dynamics() {
@@ -114,12 +100,10 @@ fn human_against_opensim(
     for label in LEG_MOMENTS {
         let (r, rms) = agreement(&sol.generalized.column(label).unwrap(), &reference.column(label).unwrap());
         println!("{label:24} r = {r:.4}, RMS = {rms:.2} % of OpenSim's range");
-        if std::env::var("DBG").is_ok() {
-            let (a, b) = (sol.generalized.column(label).unwrap(), reference.column(label).unwrap());
-            let d: Vec<String> = a.iter().zip(&b).step_by(5).map(|(x, y)| format!("{:.0}", x - y)).collect();
-            println!("  diff every 5 frames: {}", d.join(" "));
-        }
-        assert!(std::env::var("DBG").is_ok() || (r >= min_r && rms <= max_rms), "{label}: r {r}, rms {rms} %");
+        let (a, b) = (sol.generalized.column(label).unwrap(), reference.column(label).unwrap());
+        let d: Vec<String> = a.iter().zip(&b).step_by(5).map(|(x, y)| format!("{:.0}", x - y)).collect();
+        println!("  diff every 5 frames: {}", d.join(" "));
+        assert!(r >= min_r && rms <= max_rms, "{label}: r {r}, rms {rms} %");
     }
 }
 

@@ -16,6 +16,8 @@ use humdyn::motion::Markers;
 use nalgebra::Vector3;
 use std::path::PathBuf;
 
+mod common;
+
 fn spec_text(m: &Model) -> String {
     humdyn::io::model_file::spec_to_string(m.spec()).unwrap()
 }
@@ -225,14 +227,10 @@ fn implausible_lengths_are_errors_naming_the_field() {
     println!("{e}");
 }
 
+/// A file of the shared walking trial, `None` (skipped) when the trial is
+/// absent outside CI; see `common::data_dir`.
 fn shared(file: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/opensim-gait10dof").join(file);
-    if p.exists() {
-        Some(p)
-    } else {
-        println!("SKIPPED: {} is absent", p.display());
-        None
-    }
+    common::data_dir().map(|d| d.join(file))
 }
 
 /// The knee's spline translation of subject01.osim at knee angle 0: the
