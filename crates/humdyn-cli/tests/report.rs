@@ -13,9 +13,9 @@
 #[path = "../src/report/mod.rs"]
 mod report;
 
-use humdyn::Model;
 use humdyn::algorithms::{center_of_mass, forward_kinematics};
 use humdyn::human::{HumanOptions, Sex, human};
+use humdyn::model::Model;
 use humdyn::scenario::Scenario;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use report::scene::Scene;

@@ -9,7 +9,7 @@
 //! engine's message. Nothing panics across the boundary. Returned arrays
 //! are owned copies.
 
-use humdyn::Model as Engine;
+use humdyn::model::Model as Engine;
 use humdyn::algorithms as alg;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -28,7 +28,7 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// A rigid-body model (`humdyn::Model`): immutable, shareable, picklable.
+/// A rigid-body model (`humdyn::model::Model`): immutable, shareable, picklable.
 #[pyclass(module = "humdyn", name = "Model", frozen)]
 struct Model {
     inner: Engine,

@@ -4,10 +4,10 @@
 //! with `tools/bench_compare.sh` (ratios measured in one run).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use humdyn::Model;
 use humdyn::algorithms as alg;
 use humdyn::human::{HumanOptions, Sex, human};
 use humdyn::io::urdf::{UrdfOptions, parse_file};
+use humdyn::model::Model;
 use humdyn::model::random::{all_joint_types, random_tree};
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};

@@ -1,7 +1,7 @@
 //! humdyn: dynamics of human bodies and humanoid robots.
 //!
 //! The engine: spatial algebra ([`spatial`]), the immutable multibody
-//! [`Model`] and its workspace [`Data`], the recursive algorithms
+//! [`Model`](model::Model) and its workspace [`Data`], the recursive algorithms
 //! ([`algorithms`]: kinematics, RNEA, CRBA, ABA, Jacobians, centroidal
 //! quantities, energies, the chain model of paper 000 eq 12), the human
 //! body ([`human`]), contacts ([`contact`]), integrators ([`integrate`]),
@@ -50,6 +50,5 @@ mod table;
 
 pub use data::Data;
 pub use error::{Error, UnknownChoice};
-pub use model::Model;
 pub use scalar::{Real, real};
 pub use table::Table;

@@ -23,7 +23,7 @@ fn hinge() -> JointType {
     JointType::Revolute { axis: Vector3::x() }
 }
 
-fn build(bodies: Vec<BodySpec>) -> Result<humdyn::Model, BuildError> {
+fn build(bodies: Vec<BodySpec>) -> Result<humdyn::model::Model, BuildError> {
     let mut b = ModelBuilder::new("t");
     for x in bodies {
         b.add_body(x);

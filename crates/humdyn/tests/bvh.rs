@@ -6,12 +6,12 @@
 
 mod common;
 
-use humdyn::Model;
 use humdyn::human::{HumanOptions, Sex, ThreeDof, human};
 use humdyn::io::LengthUnit;
 use humdyn::io::bvh::{Bvh, BvhUnits, parse_str, read_file, write_bvh};
 use humdyn::io::trc;
 use humdyn::model::JointType;
+use humdyn::model::Model;
 use humdyn::motion::retarget::{JointMap, RestPose, RetargetOptions, RootPosition, Scale, normalize_name, retarget};
 use humdyn::motion::{Channel, SkeletalMotion};
 use humdyn::spatial::rotation::{EulerSequence, rot_axis};

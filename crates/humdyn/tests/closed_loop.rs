@@ -112,7 +112,7 @@ fn model_text() -> String {
 /// The forward dynamics of the model under the torques that inverse
 /// dynamics computes from the reference splines at each time.
 struct Tracking<'a> {
-    model: &'a humdyn::Model,
+    model: &'a humdyn::model::Model,
     data: humdyn::Data,
     reference: &'a [QuinticSpline],
     q: Vec<f64>,

@@ -11,8 +11,9 @@ use humdyn::algorithms::{
     com_jacobian, coupled_model, crba, frame_jacobian, frame_jacobian_dot_v, frame_placement, gravity_torques,
     kinetic_energy, nle, potential_energy, rnea, rnea_with_external,
 };
+use humdyn::model::Model;
+use humdyn::real;
 use humdyn::spatial::rotation::log_so3;
-use humdyn::{Model, real};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use num_dual::Dual64;
 use rand::Rng;

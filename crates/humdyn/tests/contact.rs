@@ -6,8 +6,8 @@ mod common;
 
 use common::bodies::{ball_model, ball_on_ground, block_on_ground};
 
-use humdyn::Model;
 use humdyn::contact::{CompliantLaw, ContactShape, Contacts, Environment};
+use humdyn::model::Model;
 use humdyn::model::{ModelBuilder, ModelSpec};
 use humdyn::sim::{Formulation, IntegratorKind, JointForces, Outcome, Settings, simulate};
 use humdyn::spatial::Transform;

@@ -99,7 +99,7 @@ fn de_leva_table_is_reproduced() {
     }
 }
 
-fn head_and_neck_match(m: &humdyn::Model, t: &DeLeva) {
+fn head_and_neck_match(m: &humdyn::model::Model, t: &DeLeva) {
     let (hi, ni) = (m.body_index("head").unwrap(), m.body_index("neck").unwrap());
     let head = m.inertias()[hi].transformed(&m.joint_placements()[hi]);
     let both = head + m.inertias()[ni];
@@ -228,7 +228,7 @@ fn every_table_limit_is_present_with_its_axis_and_sign() {
     assert!((j_angles(&m, hip, &flexed)[0] + 0.5).abs() < 1e-12);
 }
 
-fn j_angles(m: &humdyn::Model, body: usize, q: &[f64]) -> [f64; 3] {
+fn j_angles(m: &humdyn::model::Model, body: usize, q: &[f64]) -> [f64; 3] {
     let iq = m.idx_q(body);
     m.joint(body).rotation_angles(&q[iq..iq + 4]).unwrap()
 }

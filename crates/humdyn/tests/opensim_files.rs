@@ -176,7 +176,7 @@ fn coordinates_find_their_place_whatever_the_joints_order() {
     }
     // the same coordinates (siblings come in the file's order)
     let (a, b) = (osim::parse_str(&text).unwrap(), osim::parse_str(&reordered).unwrap());
-    let sorted = |m: &humdyn::Model| {
+    let sorted = |m: &humdyn::model::Model| {
         let mut v = m.q_names();
         v.sort();
         v

@@ -16,9 +16,9 @@
 
 mod common;
 
-use humdyn::Model;
 use humdyn::algorithms::{aba, center_of_mass, crba, forward_kinematics, gravity_torques, nle, rnea};
 use humdyn::io::urdf::{UrdfOptions, parse_file};
+use humdyn::model::Model;
 use humdyn::model::{BodySpec, JointType, Layout, ModelBuilder, Quantity};
 use humdyn::spatial::Transform;
 use humdyn::spatial::rotation::EulerSequence;

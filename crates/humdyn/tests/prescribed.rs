@@ -11,7 +11,7 @@ fn tilt(q: &mut [f64], a: f64) {
     q[3..7].copy_from_slice(&[r.w, r.i, r.j, r.k]);
 }
 
-fn walking_model() -> humdyn::Model {
+fn walking_model() -> humdyn::model::Model {
     let mut o = HumanOptions::new(1.75, 70.0, Sex::Male);
     o.three_dof = ThreeDof::Euler;
     o.rigid_spine = true;

@@ -12,8 +12,8 @@
 
 mod common;
 
-use humdyn::Model;
 use humdyn::algorithms::{aba, center_of_mass, centroidal_momentum, crba, kinetic_energy, rnea, root_residual_wrench};
+use humdyn::model::Model;
 use humdyn::model::ModelBuilder;
 use humdyn::model::random::{all_joint_types, random_custom_joint, random_tree};
 use humdyn::sim::{Formulation, IntegratorKind, JointForces, Settings, simulate};

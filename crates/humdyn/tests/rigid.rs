@@ -7,9 +7,9 @@ mod common;
 
 use common::bodies::{ball_model, ball_on_ground, block_on_ground};
 use common::recorded_state;
-use humdyn::Model;
 use humdyn::algorithms::{center_of_mass, centroidal_momentum, kinetic_energy};
 use humdyn::contact::{Contacts, Environment, RigidLaw};
+use humdyn::model::Model;
 use humdyn::sim::{Formulation, Impact, IntegratorKind, JointForces, Outcome, Settings, SimError, simulate};
 use humdyn::spatial::Transform;
 use nalgebra::Vector3;

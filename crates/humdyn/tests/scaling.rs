@@ -3,7 +3,6 @@
 //! lengths of an OpenSim model and of marker trials (the shared walking
 //! trial, and markers of the model itself, static and moving).
 
-use humdyn::Model;
 use humdyn::algorithms::forward_kinematics;
 use humdyn::human::scaling::{
     HipRegression, compare_with_tables, lengths_from_markers, lengths_from_markers_with, lengths_from_osim,
@@ -12,6 +11,7 @@ use humdyn::human::{
     HumanError, HumanOptions, InertiaModel, SegmentLengths, Sex, ThreeDof, human, standing_stature, table_lengths,
 };
 use humdyn::io::trc::Trc;
+use humdyn::model::Model;
 use humdyn::motion::Markers;
 use nalgebra::Vector3;
 use std::path::PathBuf;

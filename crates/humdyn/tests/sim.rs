@@ -9,9 +9,9 @@
 mod common;
 
 use common::rng;
-use humdyn::Model;
 use humdyn::algorithms::centroidal_momentum;
 use humdyn::human::{HumanOptions, Sex, human};
+use humdyn::model::Model;
 use humdyn::model::random::{all_joint_types, random_tree};
 use humdyn::model::{BodySpec, JointType, ModelBuilder};
 use humdyn::motion::TorqueTable;

@@ -9,10 +9,10 @@
 mod common;
 
 use common::bodies::{ball_model, ball_on_ground};
-use humdyn::Model;
 use humdyn::algorithms::centroidal_momentum;
 use humdyn::contact::{CompliantLaw, Environment};
 use humdyn::human::{HumanOptions, Sex, ThreeDof, human};
+use humdyn::model::Model;
 use humdyn::model::{BodySpec, JointType, ModelBuilder};
 use humdyn::motion::{KeyFrameMotion, KeyFrames};
 use humdyn::sim::{

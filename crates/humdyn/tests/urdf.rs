@@ -5,11 +5,11 @@
 mod common;
 
 use common::{random_state, rel_err, repo_root, rng, shipped};
-use humdyn::Model;
 use humdyn::algorithms::{aba, crba, gravity_torques, rnea};
 use humdyn::io::NoteKind;
 use humdyn::io::urdf::{UrdfOptions, export_string, parse_file, parse_str};
 use humdyn::model::JointType;
+use humdyn::model::Model;
 use humdyn::model::random::{random_tree, random_unit};
 use humdyn::spatial::rotation::EulerSequence;
 use nalgebra::Vector3;

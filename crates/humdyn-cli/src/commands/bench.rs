@@ -4,9 +4,10 @@
 
 use crate::output::print_stdout;
 use anyhow::Result;
+use humdyn::Data;
 use humdyn::algorithms as alg;
 use humdyn::io::load::load_model;
-use humdyn::{Data, Model};
+use humdyn::model::Model;
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;

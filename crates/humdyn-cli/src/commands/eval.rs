@@ -4,10 +4,11 @@
 use super::info::joints_json;
 use crate::output::write_atomic;
 use anyhow::{Context, Result, bail};
+use humdyn::Data;
 use humdyn::algorithms as alg;
 use humdyn::io::load::load_model;
+use humdyn::model::Model;
 use humdyn::model::{Layout, Quantity};
-use humdyn::{Data, Model};
 use nalgebra::DVector;
 use serde::Deserialize;
 use serde_json::{Map, Value, json};

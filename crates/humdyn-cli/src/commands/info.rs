@@ -3,10 +3,10 @@
 
 use crate::output::print_stdout;
 use anyhow::Result;
-use humdyn::Model;
 use humdyn::algorithms as alg;
 use humdyn::io::load::load_model;
 use humdyn::model::Layout;
+use humdyn::model::Model;
 use humdyn::spatial::rotation::Axis;
 use nalgebra::Vector3;
 use serde_json::{Value, json};

@@ -96,7 +96,7 @@ fn scaled_human(
     mass: f64,
     notes: &mut Vec<String>,
     header: &mut Vec<String>,
-) -> Result<(humdyn::Model, HumanFit, String)> {
+) -> Result<(humdyn::model::Model, HumanFit, String)> {
     let mut o = HumanOptions::new(height, mass, a.sex);
     o.three_dof = ThreeDof::Euler;
     o.rigid_spine = true;
@@ -150,7 +150,7 @@ pub fn run(a: &Args) -> Result<()> {
             let desc = format!("human model {}", m.display());
             // its stature, from the standing height of its hips against the
             // 1.80 m body's
-            let hips = |m: &humdyn::Model| m.pose("standing").map_or(f64::NAN, |q| q[2]);
+            let hips = |m: &humdyn::model::Model| m.pose("standing").map_or(f64::NAN, |q| q[2]);
             let reference = humdyn::human::human(&HumanOptions::new(1.80, 70.0, Sex::Male))?;
             let height = 1.80 * hips(&model) / hips(&reference);
             if !height.is_finite() {

@@ -4,10 +4,10 @@
 
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
-use humdyn::Model;
 use humdyn::algorithms as alg;
 use humdyn::io::load::load_model;
 use humdyn::model::FrameKind;
+use humdyn::model::Model;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use std::fmt::Write;
 use std::path::PathBuf;

@@ -20,7 +20,7 @@ use std::path::Path;
 /// pressure per foot (`grf_foot_r_x` ...), contact status, the supporting
 /// foot's lift, joint moments, energies and the supporting leg's height.
 fn timeseries(
-    model: &humdyn::Model,
+    model: &humdyn::model::Model,
     planted: &humdyn::motion::Planted,
     sol: &humdyn::inverse::Solution,
 ) -> Result<Table> {

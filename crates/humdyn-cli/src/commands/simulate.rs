@@ -6,8 +6,8 @@
 use super::eval::{StatesFile, to_native};
 use crate::output::write_atomic;
 use anyhow::{Context, Result, bail};
-use humdyn::Model;
 use humdyn::model::Layout;
+use humdyn::model::Model;
 use humdyn::scenario::{
     BodySpec, ForcesSpec, InitialSpec, ResolveError, Scenario, ScenarioSpec, SimulationSpec, SpecError,
 };

@@ -10,8 +10,8 @@
 //! a value that is absent (a centre of pressure while the foot is in the
 //! air) is NaN in memory and `null` in the JSON.
 
-use humdyn::Model;
 use humdyn::algorithms::{center_of_mass, forward_kinematics};
+use humdyn::model::Model;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 

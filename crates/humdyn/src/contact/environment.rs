@@ -11,7 +11,7 @@
 
 use super::geometry::{ContactShape, SurfaceShape};
 use super::law::ContactLaw;
-use crate::Model;
+use crate::model::Model;
 use crate::model::{BodySpec, Geometry, JointSpring, JointType, ModelSpec, PoseSpec};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Rotation3, Vector3};

@@ -35,8 +35,8 @@
 
 use super::loads::{LoadSample, Loads, Source};
 use super::{CoordinateMap, Differentiated, InverseError};
-use crate::Model;
 use crate::algorithms::{forward_kinematics_vel, rnea};
+use crate::model::Model;
 use crate::spatial::Transform;
 use nalgebra::Vector3;
 

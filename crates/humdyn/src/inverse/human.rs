@@ -30,8 +30,8 @@
 //! `τ_os,k = τ · ∂v/∂q̇_os,k`, the power-conjugate of its coordinate.
 
 use super::{CoordinateMap, Reported};
-use crate::Model;
 use crate::model::JointType;
+use crate::model::Model;
 use crate::spatial::rotation::{Axis, quat_matrix, rot_axis};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 

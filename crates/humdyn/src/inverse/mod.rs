@@ -17,12 +17,12 @@ pub mod loads;
 pub mod signal;
 pub mod trial;
 
-use crate::Model;
 use crate::Table;
 use crate::algorithms::{
     ExternalWrench, center_of_mass, centroidal_momentum, chain_coupling_wrenches, forward_kinematics,
     gravitational_potential_energy, kinetic_energy, rnea_with_external,
 };
+use crate::model::Model;
 use crate::motion::MotionError;
 pub use loads::{LoadSample, Loads};
 pub use signal::{Differentiated, Filter, differentiate};

@@ -4,10 +4,10 @@
 //! names and signs (`hip_flexion_r_moment`, `pelvis_ty_force`, ...).
 
 use super::{CoordinateMap, DirectMap, Filter, InverseError, Loads, Problem, Reported, Solution, differentiate, solve};
-use crate::Model;
 use crate::Table;
 use crate::io::loads::ExternalLoads;
 use crate::io::osim::OsimImport;
+use crate::model::Model;
 use crate::spatial::Transform;
 
 /// The external loads of a trial: the plate data and what acts where.

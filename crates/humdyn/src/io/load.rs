@@ -5,7 +5,7 @@
 use super::model_file::model_from_file;
 use super::urdf::{UrdfOptions, parse_file};
 use super::{ImportError, Note};
-use crate::Model;
+use crate::model::Model;
 use std::path::Path;
 
 /// A loaded model and what the importer said about the file.

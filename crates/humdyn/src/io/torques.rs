@@ -1,5 +1,5 @@
 //! Applied joint forces over time from a CSV file: a header row `time`
-//! followed by velocity-coordinate names ([`crate::Model::v_names`], in the
+//! followed by velocity-coordinate names ([`crate::model::Model::v_names`], in the
 //! native layout: body-frame components for quaternion joints), then one
 //! row per time, s and N·m or N. Lines starting with `#` and blank lines
 //! are skipped; fields are separated by commas, with optional spaces.

@@ -28,8 +28,8 @@
 //! the stance leg's hip joint") is recorded with each frame.
 
 use super::MotionError;
-use crate::Model;
 use crate::algorithms::forward_kinematics;
+use crate::model::Model;
 use nalgebra::Vector3;
 
 /// The frames of a planted motion.

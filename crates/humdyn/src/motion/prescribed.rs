@@ -4,7 +4,7 @@
 //! planted frames ([`super::planted`]).
 
 use super::{GaitPattern, KeyFrameMotion, MotionError, Planted, plant};
-use crate::Model;
+use crate::model::Model;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Where the joint angles come from.

@@ -1,8 +1,8 @@
 //! Bodies for the contact tests: a free ball on the ground and a block on
 //! four corner contacts.
 
-use humdyn::Model;
 use humdyn::contact::{ContactLaw, ContactShape, Contacts, Environment, add_ball};
+use humdyn::model::Model;
 use humdyn::model::{ModelBuilder, ModelSpec};
 use humdyn::sim::JointForces;
 use humdyn::spatial::Transform;

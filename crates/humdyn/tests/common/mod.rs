@@ -5,9 +5,9 @@
 pub mod bodies;
 pub mod skeleton;
 
-use humdyn::Model;
 use humdyn::human::{HumanOptions, InertiaModel, Sex, ThreeDof, human};
 use humdyn::io::urdf::{UrdfOptions, parse_file};
+use humdyn::model::Model;
 use humdyn::model::random::{all_joint_types, random_tree};
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};

@@ -2,10 +2,10 @@
 //! model configurations: the known motions that retargeting and inverse
 //! dynamics of BVH files are checked on.
 
-use humdyn::Model;
 use humdyn::algorithms::forward_kinematics;
 use humdyn::io::LengthUnit;
 use humdyn::io::bvh::Bvh;
+use humdyn::model::Model;
 use humdyn::motion::{Channel, SkeletalJoint, SkeletalMotion};
 use humdyn::spatial::rotation::EulerSequence;
 use nalgebra::{Matrix3, Vector3};
