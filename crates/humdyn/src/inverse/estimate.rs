@@ -33,7 +33,7 @@
 //!    moved them to heel and toe and made the moments worse on the walking
 //!    trial.)
 
-use super::loads::{LoadSample, Loads, Source};
+use super::loads::{LoadSample, LoadSource, Loads};
 use super::{CoordinateMap, Differentiated, InverseError};
 use crate::algorithms::{forward_kinematics_vel, rnea};
 use crate::model::Model;
@@ -292,7 +292,7 @@ pub fn estimate(
     let loads = Loads {
         names: settings.feet.iter().map(|f| f.name.clone()).collect(),
         bodies: settings.feet.iter().map(|f| f.body).collect(),
-        source: Source::Sampled(per_frame),
+        source: LoadSource::Sampled(per_frame),
         ground: Transform::identity(),
         description: format!(
             "estimated from the motion (no force plates): contact below {} m and {} m/s, smooth-step double-support shares",

@@ -29,11 +29,48 @@
 //! derivatives from the Euler rates); a reported generalized force is
 //! `τ_os,k = τ · ∂v/∂q̇_os,k`, the power-conjugate of its coordinate.
 
-use super::{CoordinateMap, Reported};
+use super::map::{CoordinateMap, Reported};
+use crate::Table;
 use crate::model::JointType;
 use crate::model::Model;
-use crate::spatial::rotation::{Axis, quat_matrix, rot_axis};
+use crate::spatial::rotation::{Axis, EulerSequence, quat_matrix, rot_axis};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Why a model cannot replay OpenSim gait coordinates (or its own
+/// configurations as a table).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum HumanMapError {
+    /// No standing pose to start from.
+    #[error("the model has no \"standing\" pose: not a humdyn human model")]
+    NoStandingPose,
+    /// No root joint.
+    #[error("the model has no `root` joint: not a humdyn human model")]
+    NoRoot,
+    /// A root that is not free.
+    #[error("the human model's root must be a free joint")]
+    RootNotFree,
+    /// A joint the map drives is missing.
+    #[error("the model has no joint `{0}`")]
+    NoJoint(String),
+    /// A joint the map drives is of the wrong type.
+    #[error(
+        "joint `{joint}` is {kind} in this model; replaying OpenSim coordinates needs Euler X-Y-Z three-dof joints and a rigid spine (the human model's `euler` and `rigid-spine` variants)"
+    )]
+    JointType {
+        /// The joint.
+        joint: String,
+        /// Its type's name.
+        kind: &'static str,
+    },
+    /// A configuration of the wrong length.
+    #[error("a configuration has {found} entries, the model nq = {nq}")]
+    Configuration {
+        /// Its length.
+        found: usize,
+        /// The model's nq.
+        nq: usize,
+    },
+}
 
 /// What a motion column drives.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,28 +120,22 @@ impl HumanMap {
         names: &[String],
         hip_offset: Vector3<f64>,
         angle_offsets: &[(String, f64)],
-    ) -> Result<Self, String> {
-        let rest = model
-            .pose("standing")
-            .map(<[f64]>::to_vec)
-            .ok_or("the model has no \"standing\" pose: not a humdyn human model")?;
-        let root = model.joint_index("root").ok_or("the model has no `root` joint: not a humdyn human model")?;
+    ) -> Result<Self, HumanMapError> {
+        let rest = model.pose("standing").map(<[f64]>::to_vec).ok_or(HumanMapError::NoStandingPose)?;
+        let root = model.joint_index("root").ok_or(HumanMapError::NoRoot)?;
         if !matches!(model.joint(root).kind(), JointType::Free) {
-            return Err("the human model's root must be a free joint".into());
+            return Err(HumanMapError::RootNotFree);
         }
         let (root_q, root_v) = (model.idx_q(root), model.idx_v(root));
         let rest_rotation = quat_matrix(&rest[root_q + 3..root_q + 7]);
-        let joint = |name: &str, axis: usize, sign: f64| -> Result<Drive, String> {
-            let b = model.joint_index(name).ok_or_else(|| format!("the model has no joint `{name}`"))?;
+        let joint = |name: &str, axis: usize, sign: f64| -> Result<Drive, HumanMapError> {
+            let b = model.joint_index(name).ok_or_else(|| HumanMapError::NoJoint(name.to_string()))?;
             match model.joint(b).kind() {
                 JointType::Euler { sequence } if sequence.name() == "xyz" => {
                     Ok(Drive::Joint(model.idx_q(b) + axis, model.idx_v(b) + axis, sign))
                 }
                 JointType::Revolute { .. } if axis == 0 => Ok(Drive::Joint(model.idx_q(b), model.idx_v(b), sign)),
-                k => Err(format!(
-                    "joint `{name}` is {} in this model; replaying OpenSim coordinates needs Euler X-Y-Z three-dof joints and a rigid spine (the human model's `euler` and `rigid-spine` variants)",
-                    k.type_name()
-                )),
+                k => Err(HumanMapError::JointType { joint: name.to_string(), kind: k.type_name() }),
             }
         };
         // (name, q index, v index) of every coordinate of the angle joints
@@ -310,12 +341,12 @@ pub fn sagittal_offsets(knee_in_femur: &[(&str, Vector3<f64>)]) -> Vec<(String, 
 /// the standing pose, unwrapped over frames) and `pelvis_tx|ty|tz` (the
 /// root in OpenSim's ground axes; use a zero hip offset), then every
 /// coordinate of the angle joints under its own name.
-pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Result<crate::Table, String> {
-    let root = model.joint_index("root").ok_or("the model has no `root` joint: not a humdyn human model")?;
-    let rest = model.pose("standing").ok_or("the model has no \"standing\" pose")?;
+pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Result<Table, HumanMapError> {
+    let root = model.joint_index("root").ok_or(HumanMapError::NoRoot)?;
+    let rest = model.pose("standing").ok_or(HumanMapError::NoStandingPose)?;
     let iq = model.idx_q(root);
     let r0 = quat_matrix(&rest[iq + 3..iq + 7]);
-    let seq = crate::spatial::rotation::EulerSequence::from_name("yxz").ok_or("no yxz sequence")?;
+    let seq = EulerSequence::YXZ;
     let g = ground_to_world();
     let mut labels: Vec<String> =
         ["time", "pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
@@ -336,7 +367,7 @@ pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Resu
     let mut prev: Option<[f64; 3]> = None;
     for (t, q) in times.iter().zip(qs) {
         if q.len() != model.nq() {
-            return Err(format!("a configuration has {} entries, the model nq = {}", q.len(), model.nq()));
+            return Err(HumanMapError::Configuration { found: q.len(), nq: model.nq() });
         }
         let rp = quat_matrix(&q[iq + 3..iq + 7]) * r0.transpose();
         let mut a = seq.angles(&rp);
@@ -352,7 +383,7 @@ pub fn human_motion_table(model: &Model, times: &[f64], qs: &[Vec<f64>]) -> Resu
         row.extend(own.iter().map(|&k| q[k]));
         rows.push(row);
     }
-    let mut table = crate::Table::new("humdyn human motion", labels, rows);
+    let mut table = Table::new("humdyn human motion", labels, rows);
     table.in_degrees = Some(false);
     Ok(table)
 }

@@ -33,7 +33,7 @@ pub struct AppliedForce {
 
 /// Where the loads' values come from.
 #[derive(Clone, Debug)]
-pub enum Source {
+pub enum LoadSource {
     /// Measured data, splined.
     Splined(Vec<AppliedForce>),
     /// Values at each output frame (estimated loads): per frame, per force.
@@ -48,7 +48,7 @@ pub struct Loads {
     /// The body each force acts on.
     pub bodies: Vec<usize>,
     /// The values.
-    pub source: Source,
+    pub source: LoadSource,
     /// The ground frame's placement in the model's world (identity for an
     /// OpenSim model; the Y-up to Z-up rotation for the human model).
     pub ground: Transform<f64>,
@@ -86,17 +86,16 @@ impl Loads {
             )));
         }
         let spline = |f: &ExternalForce, prefix: &str| -> Result<[CubicSpline; 3], InverseError> {
-            let cols = f.columns(table, prefix).map_err(InverseError::Loads)?;
+            let cols = f.columns(table, prefix)?;
             let mk = |k: usize| -> Result<CubicSpline, InverseError> {
                 let label = &table.labels[cols[k]];
                 let plate_error =
-                    |e: crate::motion::MotionError| InverseError::Loads(format!("force-plate column `{label}`: {e}"));
+                    |source: crate::motion::MotionError| InverseError::PlateColumn { column: label.clone(), source };
                 let mut y: Vec<f64> = table.rows.iter().map(|r| r[cols[k]]).collect();
                 if let Some(fc) = lowpass {
                     let dt = crate::motion::min_step(&times).map_err(plate_error)?;
-                    let filt = butterworth_zero_phase(4, fc, 1.0 / dt, false).map_err(|e| {
-                        InverseError::Loads(format!("--grf-cutoff {fc} Hz for plates sampled every {dt} s: {e}"))
-                    })?;
+                    let filt = butterworth_zero_phase(4, fc, 1.0 / dt, false)
+                        .map_err(|source| InverseError::LowPass { cutoff: fc, step: dt, source })?;
                     y = filtfilt(&filt, &y).map_err(plate_error)?;
                 }
                 CubicSpline::new(&times, &y, CubicEnd::Natural).map_err(plate_error)
@@ -140,7 +139,7 @@ impl Loads {
         Ok(Self {
             names: forces.iter().map(|f| f.name.clone()).collect(),
             bodies: forces.iter().map(|f| f.body.0).collect(),
-            source: Source::Splined(forces),
+            source: LoadSource::Splined(forces),
             ground,
             description,
         })
@@ -149,11 +148,11 @@ impl Loads {
     /// The time span the loads' data cover, s (`None` for estimated loads).
     pub fn span(&self) -> Option<(f64, f64)> {
         match &self.source {
-            Source::Splined(f) => f.first().map(|f| {
+            LoadSource::Splined(f) => f.first().map(|f| {
                 let t = f.force[0].times();
                 (t[0], t[t.len() - 1])
             }),
-            Source::Sampled(_) => None,
+            LoadSource::Sampled(_) => None,
         }
     }
 
@@ -171,8 +170,8 @@ impl Loads {
         samples.clear();
         wrenches.clear();
         let forces = match &self.source {
-            Source::Splined(f) => f,
-            Source::Sampled(per_frame) => {
+            LoadSource::Splined(f) => f,
+            LoadSource::Sampled(per_frame) => {
                 for (s, &b) in per_frame[frame].iter().zip(&self.bodies) {
                     samples.push(*s);
                     wrenches.push(ExternalWrench::world(b, s.point, s.force, s.torque));

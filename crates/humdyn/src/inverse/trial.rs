@@ -254,8 +254,7 @@ pub fn human_trial(
     progress: Option<&dyn Fn(usize, usize)>,
 ) -> Result<(Solution, Vec<String>), InverseError> {
     let (names, cols) = motion_columns(motion, &|n| Some(!matches!(n, "pelvis_tx" | "pelvis_ty" | "pelvis_tz")))?;
-    let map =
-        super::human::HumanMap::new(model, &names, fit.hip_offset, &fit.angle_offsets).map_err(InverseError::Motion)?;
+    let map = super::human::HumanMap::new(model, &names, fit.hip_offset, &fit.angle_offsets)?;
     if map.reported().is_empty() {
         return Err(InverseError::Motion(format!(
             "none of the motion's columns ({}) is an OpenSim gait coordinate the human model replays",

@@ -87,20 +87,30 @@ pub fn parse_str(text: &str) -> Result<ExternalLoads, ImportError> {
 
 impl ExternalForce {
     /// The column indices of `prefix` + `x`, `y`, `z` in `table`.
-    pub fn columns(&self, table: &Table, prefix: &str) -> Result<[usize; 3], String> {
+    pub fn columns(&self, table: &Table, prefix: &str) -> Result<[usize; 3], MissingColumn> {
         let mut out = [0; 3];
         for (o, ax) in out.iter_mut().zip(["x", "y", "z"]) {
             let label = format!("{prefix}{ax}");
-            *o = table.index(&label).ok_or_else(|| {
-                format!(
-                    "external force \"{}\": the data have no column `{label}` (columns: {})",
-                    self.name,
-                    table.labels.join(", ")
-                )
+            *o = table.index(&label).ok_or_else(|| MissingColumn {
+                force: self.name.clone(),
+                column: label,
+                columns: table.labels.clone(),
             })?;
         }
         Ok(out)
     }
+}
+
+/// An external force's column that the data do not have.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("external force \"{force}\": the data have no column `{column}` (columns: {})", columns.join(", "))]
+pub struct MissingColumn {
+    /// The force's name.
+    pub force: String,
+    /// The column looked for.
+    pub column: String,
+    /// The data's columns.
+    pub columns: Vec<String>,
 }
 
 /// The default external loads of a two-plate OpenSim trial when no XML is
