@@ -1,6 +1,8 @@
 //! Model validation: every kind of bad input to the builder is an error that
 //! names the body, joint or frame, never a panic or a silently wrong model.
 
+use humdyn::algorithms::check_mass_matrix;
+use humdyn::model::random::{all_joint_types, random_custom_joint, random_tree};
 use humdyn::model::{BodySpec, BuildError, ChainSpec, JointSpring, JointType, ModelBuilder, RotationLimits};
 use humdyn::spatial::rotation::EulerSequence;
 use humdyn::spatial::{InertiaError, Transform};
@@ -98,10 +100,60 @@ fn bad_joints() {
     light.mass = 0.0;
     light.inertia = Matrix3::zeros();
     assert_eq!(build(vec![light]).unwrap_err(), BuildError::MasslessSubtree("j_a".into()));
+}
+
+#[test]
+fn singular_mass_matrices_are_refused_by_the_check_not_by_the_builder() {
     // a point mass on the axis of its own hinge: singular
     let mut on_axis = body("a", "world", hinge());
     on_axis.inertia = Matrix3::zeros();
-    assert!(matches!(build(vec![on_axis]), Err(BuildError::SingularMassMatrix(_))));
+    let model = build(vec![on_axis.clone()]).expect("build() does not look at the mass matrix");
+    let e = check_mass_matrix(&model).unwrap_err();
+    assert_eq!(e, BuildError::SingularMassMatrix("j_a".into()));
+    assert_eq!(e.to_string(), "the mass matrix is not positive definite (degree of freedom `j_a` moves no inertia)");
+    // the dof named is the first whose pivot fails: here the second hinge's
+    let mut tip = body("b", "a", hinge());
+    tip.inertia = Matrix3::zeros();
+    let model = build(vec![body("a", "world", hinge()), tip]).unwrap();
+    assert_eq!(check_mass_matrix(&model).unwrap_err(), BuildError::SingularMassMatrix("j_b".into()));
+    // a universal joint whose axes coincide
+    let twin = body("a", "world", JointType::Universal { axes: [Vector3::x(), Vector3::x()] });
+    let model = build(vec![twin]).unwrap();
+    assert_eq!(check_mass_matrix(&model).unwrap_err(), BuildError::SingularMassMatrix("j_a_1".into()));
+    // a proper Euler sequence is singular at the neutral configuration, not
+    // at the check's generic one
+    let zxz = body("a", "world", JointType::Euler { sequence: EulerSequence::ZXZ });
+    assert_eq!(check_mass_matrix(&build(vec![zxz]).unwrap()), Ok(()));
+    // no dofs at all
+    assert_eq!(check_mass_matrix(&build(vec![body("a", "world", JointType::Fixed)]).unwrap()), Ok(()));
+}
+
+/// `random_tree` does not run the check (it lives in the model layer): its
+/// bodies all have positive-definite spatial inertias, so its trees are
+/// singular only where a joint's motion subspace loses rank, which the
+/// built-in joint types and function-based joints of up to three
+/// coordinates (those the tests use) do not at the check's configuration.
+/// (Function-based joints of four to six coordinates sometimes do: see
+/// `random_tree`'s docs.)
+#[test]
+fn random_trees_pass_the_mass_matrix_check() {
+    use rand::SeedableRng;
+    for seed in 0..60 {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        for (n, floating) in [(1, false), (8, false), (12, false), (20, true), (30, true), (60, true)] {
+            let types = all_joint_types(&mut rng);
+            let model = random_tree(&mut rng, n, floating, &types).unwrap();
+            assert_eq!(check_mass_matrix(&model), Ok(()), "seed {seed}, {n} bodies");
+        }
+        let types: Vec<_> = [1, 2, 3, 1, 2, 3]
+            .iter()
+            .enumerate()
+            .map(|(k, &n)| random_custom_joint(&mut rng, n, &format!("custom{k}_")))
+            .chain([hinge()])
+            .collect();
+        let model = random_tree(&mut rng, 14, true, &types).unwrap();
+        assert_eq!(check_mass_matrix(&model), Ok(()), "seed {seed}, function-based joints");
+    }
 }
 
 #[test]

@@ -86,6 +86,13 @@ fn bad_files_name_the_key_and_line() {
             "parent `ghost`",
             "5:",
         ),
+        (
+            format!(
+                "{HEAD}[[bodies]]\nname = \"b\"\nparent = \"world\"\nmass = 1.0\n[bodies.joint]\nname = \"j\"\ntype = \"revolute\"\naxis = [1.0, 0.0, 0.0]\n"
+            ),
+            "the mass matrix is not positive definite (degree of freedom `j` moves no inertia)",
+            "the mass matrix", // no line: the error names no body
+        ),
     ];
     for (text, expected, line) in &cases {
         let e = err(text);

@@ -22,6 +22,10 @@ const OSIM: &[(&str, &str)] = &[
     ("inertia_count.osim", "<inertia>: expected 6 numbers, got 3"),
     ("axis_coordinate_unknown.osim", "\"r\" is not one of the joint's coordinates"),
     ("negative_mass.osim", "the model cannot be built"),
+    (
+        "singular_mass_matrix.osim",
+        "the model cannot be built: the mass matrix is not positive definite (degree of freedom `q` moves no inertia)",
+    ),
 ];
 
 const STO: &[(&str, &str, u32)] = &[

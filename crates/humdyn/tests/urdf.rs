@@ -34,6 +34,11 @@ const CORPUS: &[(&str, &str, u32)] = &[
     ("limits_reversed.urdf", "lower limit 1 exceeds upper limit -1", 6),
     ("missing_child.urdf", "joint `j` has no <child>", 4),
     ("massless_leaf.urdf", "joint `j` moves only massless bodies", 4),
+    (
+        "singular_mass_matrix.urdf",
+        "the mass matrix is not positive definite (degree of freedom `j` moves no inertia)",
+        0,
+    ),
     ("empty.urdf", "malformed XML", 1),
     ("garbage.urdf", "cannot read the file", 0),
     ("missing_inertia_entry.urdf", "has no `iyz` attribute", 5),

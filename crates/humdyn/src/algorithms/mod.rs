@@ -9,6 +9,7 @@
 //! | `rnea` | inverse dynamics, joint reaction wrenches, root residual | eqs 7–9, RBDA Table 5.1 |
 //! | `nle` | `h(q, v)`, `g(q)` | eq 12 |
 //! | `crba` | `H(q)` | RBDA Table 6.2 |
+//! | `mass_check` | whether `H` is positive definite at a generic configuration (models from user input) | |
 //! | `aba` | forward dynamics | RBDA Table 7.1 |
 //! | `jacobian` | frame and point Jacobians, `J̇ v` | RBDA §4.4 |
 //! | `centroidal` | centre of mass, its Jacobian, centroidal momentum | |
@@ -27,6 +28,7 @@ pub(crate) mod external;
 pub(crate) mod jacobian;
 pub(crate) mod kinematics;
 mod limits;
+mod mass_check;
 mod nle;
 mod passive;
 mod rnea;
@@ -43,6 +45,7 @@ pub use jacobian::{
 };
 pub use kinematics::{forward_kinematics, forward_kinematics_acc, forward_kinematics_vel};
 pub use limits::{JointLimits, LimitLaw, engaged_bounds, limit_count, limit_distances};
+pub use mass_check::check_mass_matrix;
 pub use nle::{gravity_torques, nle};
 pub use passive::{passive_forces, spring_potential_energy};
 pub use rnea::{rnea, rnea_with_external, root_residual_wrench};

@@ -710,6 +710,8 @@ pub fn human(o: &HumanOptions) -> Result<Model, HumanError> {
     ]);
     // the standing pose: pelvis at its height, facing the world's +x
     let probe = b.build()?;
+    // the final build below adds only the pose
+    crate::algorithms::check_mass_matrix(&probe)?;
     let mut q = probe.neutral();
     let half = std::f64::consts::FRAC_1_SQRT_2;
     q.as_mut_slice()[..7].copy_from_slice(&[0.0, 0.0, lay.pelvis_height, half, 0.0, 0.0, half]);

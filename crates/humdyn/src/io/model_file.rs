@@ -362,7 +362,8 @@ pub fn spec_from_str(text: &str) -> Result<ModelSpec, ImportError> {
 /// unknown parent, ...) are placed at the line of the body they name.
 pub fn model_from_str(text: &str) -> Result<Model<f64>, ImportError> {
     let spec = spec_from_str(text)?;
-    ModelBuilder::from_spec(spec).build().map_err(|e| {
+    let built = ModelBuilder::from_spec(spec).build();
+    built.and_then(|model| crate::algorithms::check_mass_matrix(&model).map(|()| model)).map_err(|e| {
         // the line of the `name = ...` of the body or joint the error names
         let mut lines: HashMap<String, u32> = HashMap::new();
         if let Ok(file) = toml::from_str::<FileModel>(text) {

@@ -560,6 +560,8 @@ pub fn parse_str(text: &str) -> Result<OsimImport, ImportError> {
     }
     let build_error = |e: crate::model::BuildError| err_at(&model_node, format!("the model cannot be built: {e}"));
     let model = builder.build().map_err(build_error)?;
+    // the second build below adds only the default pose
+    crate::algorithms::check_mass_matrix(&model).map_err(build_error)?;
     let mut defaults = model.neutral().as_slice().to_vec();
     for (c, (joint, k)) in coordinates.iter_mut().zip(&carried_by) {
         let b =

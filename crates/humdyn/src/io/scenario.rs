@@ -841,6 +841,7 @@ impl Scenario {
             crate::contact::add_trampoline_bed(&mut m, "bed", &t.bed()?);
             model = crate::model::ModelBuilder::from_spec(m)
                 .build()
+                .and_then(|model| crate::algorithms::check_mass_matrix(&model).map(|()| model))
                 .map_err(|e| bad("environment.trampoline", format!("the bed cannot join the model: {e}")))?;
         }
         let balls = spec.environment.as_ref().map_or(&[][..], |e| &e.ball[..]);
@@ -858,6 +859,7 @@ impl Scenario {
             }
             model = crate::model::ModelBuilder::from_spec(m)
                 .build()
+                .and_then(|model| crate::algorithms::check_mass_matrix(&model).map(|()| model))
                 .map_err(|e| bad("environment.ball", format!("the ball cannot join the model: {e}")))?;
         }
         if !balls.is_empty() && spec.initial.random_seed.is_some() {

@@ -20,6 +20,7 @@ pub use super::urdf_export::{UNIT_SPHERE_MESH, export_string};
 
 use super::xml::{child, err_at, number, numbers, parse, pos, required};
 use super::{ImportError, Note, NoteKind};
+use crate::algorithms::check_mass_matrix;
 use crate::model::{BodySpec, BuildError, JointType, Model, ModelBuilder};
 use crate::spatial::rotation::rpy;
 use crate::spatial::{Inertia, InertiaError, Transform};
@@ -436,6 +437,7 @@ pub fn parse_str(text: &str, options: &UrdfOptions) -> Result<UrdfImport, Import
         return Err(ImportError::at(n.line, 0, format!("--strict: {n}")));
     }
     let model = b.build().map_err(|e| build_error(e, &lines))?;
+    check_mass_matrix(&model).map_err(|e| build_error(e, &lines))?;
     Ok(UrdfImport { model, notes })
 }
 

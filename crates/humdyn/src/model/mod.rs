@@ -7,6 +7,7 @@
 //! `joint[i]`, placed in the parent by `joint_placement[i]`. All per-body
 //! arrays have `nbodies()` entries (entry 0 belongs to the world).
 
+mod build_error;
 mod builder;
 mod chain;
 mod config;
@@ -18,14 +19,17 @@ mod joint;
 mod layout;
 pub mod random;
 mod shape;
+mod spec;
 
-pub use builder::{BodySpec, BuildError, ChainSpec, ModelBuilder, ModelSpec, PoseSpec, ShapeSpec, SiteSpec};
+pub use build_error::BuildError;
+pub use builder::ModelBuilder;
 pub use chain::Chain;
 pub use custom::{AxisFunction, CubicPieces, CustomJoint, FunctionError, TransformAxis};
 pub use frame::{Frame, FrameKind};
 pub use joint::{AxisLimit, Joint, JointSpring, JointType, RotationLimits};
 pub use layout::{Layout, Quantity};
 pub use shape::{Geometry, Shape};
+pub use spec::{BodySpec, ChainSpec, ModelSpec, PoseSpec, ShapeSpec, SiteSpec};
 
 use crate::error::Error;
 use crate::scalar::Real;

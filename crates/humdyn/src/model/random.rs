@@ -108,6 +108,21 @@ pub fn random_inertia<R: Rng + ?Sized>(rng: &mut R) -> (f64, Vector3<f64>, Matri
 /// parent and a joint type from `types` in turn (so a long enough tree has
 /// every type). Joints get random damping, and springs on about half of
 /// them.
+///
+/// The tree is not checked for a singular mass matrix (that check,
+/// `algorithms::check_mass_matrix`, is a layer above the model). With the
+/// types [`all_joint_types`] draws it needs not be: every body has a mass
+/// of at least 0.5 kg and a positive-definite rotational inertia, so its
+/// spatial inertia is positive definite, and a tree's `H(q)` is then
+/// singular only where some joint's motion subspace loses rank, which
+/// these types do only at an Euler joint's gimbal lock (the check's
+/// configuration avoids it) or for a universal joint whose two random axes
+/// are parallel (probability zero). A function-based joint
+/// ([`random_custom_joint`]) of four or more coordinates can lose rank
+/// where its random functions happen to line up, its neutral configuration
+/// included (about one tree in a thousand with such joints); a caller that
+/// uses them and needs a regular tree runs the check, as the integration
+/// tests do.
 pub fn random_tree<R: Rng + ?Sized>(
     rng: &mut R,
     n: usize,

@@ -25,15 +25,23 @@ pub fn shipped(name: &str, floating: bool) -> Model {
     parse_file(&path, &UrdfOptions { floating, ..Default::default() }).expect("shipped model loads").model
 }
 
-/// Seeded random trees covering every joint type, fixed and floating.
+/// Seeded random trees covering every joint type, fixed and floating,
+/// their mass matrices checked (`random_tree` does not check them).
 pub fn random_trees(seed: u64) -> Vec<Model> {
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut out = vec![];
     for (n, floating) in [(12, false), (15, true), (25, true), (8, false)] {
         let types = all_joint_types(&mut rng);
-        out.push(random_tree(&mut rng, n, floating, &types).expect("random tree"));
+        out.push(checked(random_tree(&mut rng, n, floating, &types).expect("random tree")));
     }
     out
+}
+
+/// The model, once `check_mass_matrix` (which the builder does not run)
+/// has passed it.
+pub fn checked(model: Model) -> Model {
+    humdyn::algorithms::check_mass_matrix(&model).expect("the mass matrix is positive definite");
+    model
 }
 
 /// Every test model: random trees, the two shipped humanoids (floating),
@@ -49,7 +57,7 @@ pub fn all_models() -> Vec<(String, Model)> {
         .map(|(k, &n)| humdyn::model::random::random_custom_joint(&mut r, n, &format!("custom{k}_")))
         .chain([humdyn::model::JointType::Revolute { axis: nalgebra::Vector3::x() }])
         .collect();
-    out.push(("custom_tree".into(), random_tree(&mut r, 10, true, &types).expect("custom tree")));
+    out.push(("custom_tree".into(), checked(random_tree(&mut r, 10, true, &types).expect("custom tree"))));
     out.push(("simple_humanoid".into(), shipped("simple_humanoid.urdf", true)));
     out.push(("romeo_small".into(), shipped("romeo_small.urdf", true)));
     out.push(("romeo_small_fixed".into(), shipped("romeo_small.urdf", false)));
@@ -65,7 +73,8 @@ pub fn all_models() -> Vec<(String, Model)> {
     let mut spec = human(&HumanOptions::new(1.75, 70.0, Sex::Male)).expect("human").spec().clone();
     humdyn::contact::add_trampoline_bed(&mut spec, "bed", &humdyn::contact::TrampolineBed::default());
     humdyn::contact::add_ball(&mut spec, "ball", 0.45, 0.11, nalgebra::Vector3::new(1.0, 0.5, 0.3));
-    out.push(("human_bed_ball".into(), humdyn::model::ModelBuilder::from_spec(spec).build().expect("three trees")));
+    let three_trees = humdyn::model::ModelBuilder::from_spec(spec).build().expect("three trees");
+    out.push(("human_bed_ball".into(), checked(three_trees)));
     out
 }
 
