@@ -5,6 +5,7 @@
 
 use super::error::{ResolveError, SpecError, bad};
 use super::spec::{BallSpec, EnvironmentSpec, FeetSpec, GripSpec, HandholdSpec, Side, TrampolineSpec};
+use crate::algorithms::check_mass_matrix;
 use crate::contact::{
     CompliantLaw, Contact, ContactLaw, ContactShape, Contacts, Environment, Grip, SurfaceShape, TrampolineBed,
     add_ball, add_trampoline_bed,
@@ -96,6 +97,7 @@ pub(super) fn with_bodies(mut model: Model, e: Option<&EnvironmentSpec>) -> Resu
         add_trampoline_bed(&mut m, "bed", &t.bed()?);
         model = ModelBuilder::from_spec(m)
             .build()
+            .and_then(|model| check_mass_matrix(&model).map(|()| model))
             .map_err(|e| bad("environment.trampoline", format!("the bed cannot join the model: {e}")))?;
     }
     let balls = e.map_or(&[][..], |e| &e.ball[..]);
@@ -113,6 +115,7 @@ pub(super) fn with_bodies(mut model: Model, e: Option<&EnvironmentSpec>) -> Resu
         }
         model = ModelBuilder::from_spec(m)
             .build()
+            .and_then(|model| check_mass_matrix(&model).map(|()| model))
             .map_err(|e| bad("environment.ball", format!("the ball cannot join the model: {e}")))?;
     }
     Ok(model)
