@@ -1,6 +1,7 @@
 //! Why a model could not be built: [`BuildError`], whose every variant
 //! names the body, joint or frame at fault.
 
+use super::custom::CustomJointError;
 use crate::spatial::InertiaError;
 
 /// Why a model could not be built. Every variant names the body, joint or
@@ -62,6 +63,14 @@ pub enum BuildError {
         field: &'static str,
         /// What is wrong.
         problem: String,
+    },
+    /// A function-based joint's transform is invalid.
+    #[error("joint `{joint}`: transform {problem}")]
+    BadTransform {
+        /// The joint.
+        joint: String,
+        /// What is wrong.
+        problem: CustomJointError,
     },
     /// A joint moves only massless bodies, so the mass matrix is singular.
     #[error(

@@ -515,7 +515,7 @@ fn check_axes(b: &BodySpec) -> Result<(), BuildError> {
 fn check_joint_data(b: &BodySpec) -> Result<(), BuildError> {
     let (nq, nv) = (b.joint.nq(), b.joint.nv());
     if let JointType::Custom(c) = &b.joint {
-        c.check().map_err(|problem| bad_joint_data(b, "transform", problem))?;
+        c.check().map_err(|problem| BuildError::BadTransform { joint: b.joint_name.clone(), problem })?;
     }
     check_values(b, "lower limits", b.lower.as_deref(), nq, false)?;
     check_values(b, "upper limits", b.upper.as_deref(), nq, false)?;

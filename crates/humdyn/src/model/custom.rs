@@ -99,6 +99,52 @@ pub enum FunctionError {
     EmptyPolynomial,
 }
 
+/// Why a function-based joint is invalid; `kind` and `index` name the
+/// transform axis (`rotation1` … `translation3`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CustomJointError {
+    /// The coordinate names do not match the coordinate count.
+    #[error("{names} coordinate names for {coordinates} coordinates")]
+    Names {
+        /// Names given.
+        names: usize,
+        /// Coordinates.
+        coordinates: usize,
+    },
+    /// An axis that is not a unit vector.
+    #[error("{kind}{index}: axis {axis:?} is not a unit vector")]
+    Axis {
+        /// `rotation` or `translation`.
+        kind: &'static str,
+        /// 1-based.
+        index: usize,
+        /// The axis given.
+        axis: [f64; 3],
+    },
+    /// A coordinate index beyond the joint's coordinates.
+    #[error("{kind}{index}: coordinate index {coordinate} is out of range (the joint has {coordinates} coordinates)")]
+    Coordinate {
+        /// `rotation` or `translation`.
+        kind: &'static str,
+        /// 1-based.
+        index: usize,
+        /// The index given.
+        coordinate: usize,
+        /// The joint's coordinates.
+        coordinates: usize,
+    },
+    /// An axis whose function is invalid.
+    #[error("{kind}{index}: {problem}")]
+    Function {
+        /// `rotation` or `translation`.
+        kind: &'static str,
+        /// 1-based.
+        index: usize,
+        /// What is wrong with the function.
+        problem: FunctionError,
+    },
+}
+
 impl CubicPieces {
     /// The spline of Forsythe, Malcolm & Moler (Computer Methods for
     /// Mathematical Computations, 1977, `SPLINE`) through `(x_i, y_i)`: C²,
@@ -340,26 +386,27 @@ struct Evaluated<S: Real> {
 impl CustomJoint {
     /// Checks the joint: unit-length axes, coordinate indices below the
     /// coordinate count, finite functions.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), CustomJointError> {
         if self.names.len() != self.coordinates {
-            return Err(format!("{} coordinate names for {} coordinates", self.names.len(), self.coordinates));
+            return Err(CustomJointError::Names { names: self.names.len(), coordinates: self.coordinates });
         }
         for (kind, axes) in [("rotation", &self.rotations), ("translation", &self.translations)] {
             for (k, ax) in axes.iter().enumerate() {
                 let n = ax.axis.norm();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-6 {
-                    return Err(format!("{kind}{}: axis {:?} is not a unit vector", k + 1, ax.axis.as_slice()));
+                    return Err(CustomJointError::Axis { kind, index: k + 1, axis: ax.axis.into() });
                 }
                 if let Some(c) = ax.coordinate
                     && c >= self.coordinates
                 {
-                    return Err(format!(
-                        "{kind}{}: coordinate index {c} is out of range (the joint has {} coordinates)",
-                        k + 1,
-                        self.coordinates
-                    ));
+                    return Err(CustomJointError::Coordinate {
+                        kind,
+                        index: k + 1,
+                        coordinate: c,
+                        coordinates: self.coordinates,
+                    });
                 }
-                ax.function.check().map_err(|e| format!("{kind}{}: {e}", k + 1))?;
+                ax.function.check().map_err(|problem| CustomJointError::Function { kind, index: k + 1, problem })?;
             }
         }
         Ok(())

@@ -24,7 +24,7 @@ mod spec;
 pub use build_error::BuildError;
 pub use builder::ModelBuilder;
 pub use chain::Chain;
-pub use custom::{AxisFunction, CubicPieces, CustomJoint, FunctionError, TransformAxis};
+pub use custom::{AxisFunction, CubicPieces, CustomJoint, CustomJointError, FunctionError, TransformAxis};
 pub use frame::{Frame, FrameKind};
 pub use joint::{AxisLimit, Joint, JointSpring, JointType, RotationLimits};
 pub use layout::{Layout, Quantity};

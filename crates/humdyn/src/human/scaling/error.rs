@@ -27,6 +27,6 @@ pub enum ScalingError {
     #[error("the marker trial has no frames")]
     NoFrames,
     /// The imported model's kinematics failed (a bug if it happens).
-    #[error("the model's kinematics failed: {0}")]
-    Kinematics(String),
+    #[error("the model's kinematics failed")]
+    Kinematics(#[source] crate::Error),
 }

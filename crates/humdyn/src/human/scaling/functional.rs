@@ -77,12 +77,31 @@ impl FunctionalAxis {
 /// RMS about the axis; walking gives the knee 0.06, the ankle under 0.01).
 const MIN_SPREAD: f64 = 0.02;
 
+/// Why two clusters give no functional axis.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub(super) enum AxisError {
+    /// Too few frames with both clusters complete.
+    #[error("{0} frames with both clusters complete (10 needed)")]
+    Frames(usize),
+    /// Too little relative rotation.
+    #[error("too little rotation for an axis (spread {0:.4}, {MIN_SPREAD} needed: about 11° RMS)")]
+    Spread(f64),
+    /// A motion that is not a hinge's.
+    #[error("the motion is not a hinge's (smallest eigenvalue {smallest:.4}, over a fifth of the next, {spread:.4})")]
+    NotHinge {
+        /// The smallest eigenvalue per frame.
+        smallest: f64,
+        /// The second smallest.
+        spread: f64,
+    },
+}
+
 /// SARA (Ehrig et al. 2007, J. Biomech. 40:2150–2157): the points c1, c2
 /// fixed in clusters 1 and 2 that minimise Σ |X1 c1 − X2 c2|² over the
 /// frames; for a hinge the least-squares problem leaves a line, the axis
 /// (the eigenvector of the smallest eigenvalue), and the minimum-norm
 /// solution is one point of it.
-fn functional_axis(a: &[Option<Pose>], b: &[Option<Pose>]) -> Result<FunctionalAxis, String> {
+fn functional_axis(a: &[Option<Pose>], b: &[Option<Pose>]) -> Result<FunctionalAxis, AxisError> {
     let mut m = Matrix6::<f64>::zeros();
     let mut g = Vector6::<f64>::zeros();
     let mut n = 0;
@@ -102,7 +121,7 @@ fn functional_axis(a: &[Option<Pose>], b: &[Option<Pose>]) -> Result<FunctionalA
         n += 1;
     }
     if n < 10 {
-        return Err(format!("{n} frames with both clusters complete (10 needed)"));
+        return Err(AxisError::Frames(n));
     }
     let eig = SymmetricEigen::new(m);
     let mut order: Vec<usize> = (0..6).collect();
@@ -110,15 +129,10 @@ fn functional_axis(a: &[Option<Pose>], b: &[Option<Pose>]) -> Result<FunctionalA
     let lambda = |k: usize| eig.eigenvalues[order[k]] / n as f64;
     let spread = lambda(1);
     if spread < MIN_SPREAD {
-        return Err(format!(
-            "too little rotation for an axis (spread {spread:.4}, {MIN_SPREAD} needed: about 11° RMS)"
-        ));
+        return Err(AxisError::Spread(spread));
     }
     if lambda(0) > 0.2 * spread {
-        return Err(format!(
-            "the motion is not a hinge's (smallest eigenvalue {:.4}, over a fifth of the next, {spread:.4})",
-            lambda(0)
-        ));
+        return Err(AxisError::NotHinge { smallest: lambda(0), spread });
     }
     let mut c = Vector6::zeros();
     for &k in &order[1..] {
@@ -138,7 +152,7 @@ pub(super) fn functional_centre(
     proximal_poses: &[Option<Pose>],
     distal_poses: &[Option<Pose>],
     proximal: &Track,
-) -> Result<(Track, FunctionalAxis), String> {
+) -> Result<(Track, FunctionalAxis), AxisError> {
     let axis = functional_axis(proximal_poses, distal_poses)?;
     let local = stats_point(
         proximal_poses.iter().zip(proximal).filter_map(|(x, p)| Some(x.as_ref()?.inverse().act_point(p.as_ref()?))),

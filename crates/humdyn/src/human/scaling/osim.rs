@@ -21,7 +21,7 @@ struct Placed<'m> {
 impl<'m> Placed<'m> {
     fn new(model: &'m Model, q: &[f64]) -> Result<Self, ScalingError> {
         let mut data = model.data();
-        forward_kinematics(model, &mut data, q).map_err(|e| ScalingError::Kinematics(e.to_string()))?;
+        forward_kinematics(model, &mut data, q).map_err(ScalingError::Kinematics)?;
         let bodies = (0..model.nbodies()).map(|b| *data.placement(b)).collect();
         Ok(Placed { model, bodies })
     }
