@@ -6,7 +6,7 @@
 use crate::output::{print_stdout, write_set};
 use anyhow::{Result, bail};
 use humdyn::human::Sex;
-use humdyn::inverse::{Comparison, Filter, GroundKind, Subject, Trial, TrialError, TrialRequest};
+use humdyn::inverse::{Comparison, Filter, FilterKind, GroundKind, Subject, Trial, TrialError, TrialRequest};
 use humdyn::io::sto;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -39,7 +39,7 @@ pub struct Args {
     scale_to: Option<PathBuf>,
     /// butterworth (zero-lag low-pass), opensim (OpenSim's inverse-dynamics signal path, to match its results) or none.
     #[arg(long, default_value = "butterworth")]
-    filter: String,
+    filter: FilterKind,
     /// Low-pass cutoff of the coordinates, Hz.
     #[arg(long, default_value_t = 6.0)]
     cutoff: f64,
@@ -57,18 +57,6 @@ pub struct Args {
     output: PathBuf,
 }
 
-fn filter_of(a: &Args) -> Result<Filter> {
-    if !(a.cutoff.is_finite() && a.cutoff > 0.0) {
-        bail!("--cutoff must be a positive frequency in Hz, got {}", a.cutoff);
-    }
-    Ok(match a.filter.as_str() {
-        "butterworth" => Filter::Butterworth { cutoff: a.cutoff, order: a.order },
-        "opensim" => Filter::OpenSim { cutoff: a.cutoff },
-        "none" => Filter::None,
-        other => bail!("--filter: unknown filter \"{other}\" (expected butterworth, opensim or none)"),
-    })
-}
-
 /// The request the flags make.
 fn request(a: &Args) -> Result<TrialRequest> {
     let subject = match (&a.model, a.height, a.mass) {
@@ -83,7 +71,7 @@ fn request(a: &Args) -> Result<TrialRequest> {
         grf: a.grf.clone(),
         loads: a.loads.clone(),
         subject,
-        filter: filter_of(a)?,
+        filter: Filter::new(a.filter, a.cutoff, a.order).map_err(|e| anyhow::anyhow!("--cutoff: {e}"))?,
         grf_cutoff: a.grf_cutoff,
         compare: a.compare.clone(),
     })

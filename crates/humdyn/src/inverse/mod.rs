@@ -35,5 +35,5 @@ pub use error::InverseError;
 pub use loads::{AppliedForce, BodyLookup, LoadSample, LoadSource, Loads};
 pub use map::{CoordinateMap, DirectMap, Reported};
 pub use request::{GroundKind, RequestError, Subject, Trial, TrialError, TrialRequest};
-pub use signal::{Differentiated, Filter, differentiate};
+pub use signal::{BadCutoff, Differentiated, Filter, FilterKind, differentiate};
 pub use solve::{Problem, Residuals, Solution, solve};

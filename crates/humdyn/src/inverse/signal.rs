@@ -54,6 +54,43 @@ impl Filter {
     }
 }
 
+/// A signal path by name, as files, flags and function arguments give it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterKind {
+    /// [`Filter::Butterworth`].
+    Butterworth,
+    /// [`Filter::OpenSim`].
+    OpenSim,
+    /// [`Filter::None`].
+    None,
+}
+
+crate::error::named_choices!(FilterKind, "butterworth, opensim or none", {
+    Butterworth => "butterworth",
+    OpenSim => "opensim",
+    None => "none",
+});
+
+/// A cutoff that is not a positive frequency.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("expected a positive frequency in Hz, got {0}")]
+pub struct BadCutoff(pub f64);
+
+impl Filter {
+    /// The filter of `kind` at `cutoff` (Hz) and, for the Butterworth,
+    /// `order` (each pass); the cutoff is checked even where it is unused.
+    pub fn new(kind: FilterKind, cutoff: f64, order: usize) -> Result<Filter, BadCutoff> {
+        if !(cutoff.is_finite() && cutoff > 0.0) {
+            return Err(BadCutoff(cutoff));
+        }
+        Ok(match kind {
+            FilterKind::Butterworth => Filter::Butterworth { cutoff, order },
+            FilterKind::OpenSim => Filter::OpenSim { cutoff },
+            FilterKind::None => Filter::None,
+        })
+    }
+}
+
 /// Coordinates, rates and accelerations at the output frames.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Differentiated {
