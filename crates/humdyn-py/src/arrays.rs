@@ -14,9 +14,16 @@ pub(crate) fn choice<T: std::str::FromStr<Err = humdyn::UnknownChoice>>(argument
     name.parse().map_err(|e| PyValueError::new_err(format!("{argument}: {e}")))
 }
 
-/// An engine error as a Python exception.
-pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
+/// An engine error as a Python exception: its message and each of its
+/// causes', `outer: cause: cause`.
+pub(crate) fn value_error(e: impl std::error::Error) -> PyErr {
+    let mut message = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        message.push_str(&format!(": {c}"));
+        cause = c.source();
+    }
+    PyValueError::new_err(message)
 }
 
 /// `x` as a vector of `n` finite float64 values, `n` being the model's

@@ -294,6 +294,113 @@ def data_dir():
     pytest.skip(f"the walking trial is not at {d} (set HUMDYN_DATA)")
 
 
+def humdyn_command():
+    """The `humdyn` command, built by `cargo test --release` (which CI runs
+    first): skipped when absent, except under CI, where it fails."""
+    import os
+    import shutil
+
+    exe = REPO / "target" / "release" / "humdyn"
+    if exe.is_file():
+        return exe
+    found = shutil.which("humdyn")
+    if found is not None:
+        return pathlib.Path(found)
+    if os.environ.get("CI", "") not in ("", "0", "false"):
+        pytest.fail(f"the humdyn command is not at {exe} (CI builds it with cargo test --release)")
+    pytest.skip("the humdyn command is not built (cargo build --release -p humdyn-cli)")
+
+
+def bvh_walk():
+    """A BVH file of a walk-like motion on the usual joint names: legs,
+    spine and arms, 1 s at 60 Hz, centimetres."""
+    limbs = [("LeftUpLeg", (9, 0, 0), ["LeftLeg", "LeftFoot"]), ("RightUpLeg", (-9, 0, 0), ["RightLeg", "RightFoot"]),
+             ("Spine", (0, 10, 0), ["Spine1", "Neck", "Head"]), ("LeftArm", (18, 0, 0), ["LeftForeArm", "LeftHand"]),
+             ("RightArm", (-18, 0, 0), ["RightForeArm", "RightHand"])]
+    text = ["HIERARCHY", "ROOT Hips", "{", "OFFSET 0 0 0",
+            "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"]
+    names = []
+    for first, offset, rest in limbs:
+        down = 25 if ("Arm" in first or "Spine" in first) else -42
+        chain = [first] + rest
+        for k, name in enumerate(chain):
+            o = offset if k == 0 else (0, down, 0)
+            text += [f"JOINT {name}", "{", "OFFSET %g %g %g" % o, "CHANNELS 3 Zrotation Xrotation Yrotation"]
+            names.append(name)
+        text += ["End Site", "{", f"OFFSET 0 {down / 4} 5", "}"] + ["}"] * len(chain)
+    text += ["}", "MOTION", "Frames: 61", "Frame Time: 0.0166667"]
+    for f in range(61):
+        w = 2 * np.pi * f / 60
+        row = [0.0, 95 + 2 * np.cos(2 * w), 100 * f / 60, 0.0, 0.0, 0.0]
+        for n in names:
+            side = 1 if n.startswith("Left") else -1
+            x = (25 * side * np.sin(w) if n.endswith("UpLeg") else -30 * (1 - np.cos(w + side)) if n.endswith("Leg")
+                 else -20 * side * np.sin(w) if n.endswith("Arm") else -15 if n.endswith("ForeArm") else 0.0)
+            row += [0.0, x, 0.0]
+        text.append(" ".join(f"{v:.4f}" for v in row))
+    return "\n".join(text) + "\n"
+
+
+def read_csv(path):
+    """A CSV humdyn wrote: its labels and its rows (`# ` header lines skipped)."""
+    lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
+    return lines[0].split(","), np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+
+
+@pytest.mark.parametrize("case", ["subject", "scaled", "bvh"])
+def test_one_trial_through_both_front_ends_gives_the_same_numbers(case, tmp_path):
+    # the command and the function build one engine request: the same
+    # tables to the bit (the CSVs hold round-trip digits), residuals, notes,
+    # ground kind and comparison
+    import json
+    import subprocess
+
+    d = data_dir()
+    exe = humdyn_command()
+    mot, grf = d / "subject01_walk_IK.mot", d / "subject01_walk_grf.mot"
+    if case == "subject":
+        kwargs = dict(grf=grf, model=d / "subject01.osim", filter="opensim", compare=d / "subject01_walk_ID.sto")
+        flags = ["--grf", grf, "--model", d / "subject01.osim", "--filter", "opensim", "--compare",
+                 d / "subject01_walk_ID.sto"]
+    elif case == "scaled":
+        kwargs = dict(grf=grf, height=1.8, mass=72.6, sex="male", scale_to=d / "subject01_static.trc",
+                      grf_cutoff=6.0)
+        flags = ["--grf", grf, "--height", "1.8", "--mass", "72.6", "--sex", "male", "--scale-to",
+                 d / "subject01_static.trc", "--grf-cutoff", "6"]
+    else:
+        # a BVH walk-like motion on the usual joint names (1 s at 60 Hz, cm)
+        mot = tmp_path / "walk.bvh"
+        mot.write_text(bvh_walk())
+        kwargs = dict(height=1.75, mass=70.0, filter="none")
+        flags = ["--height", "1.75", "--mass", "70", "--filter", "none"]
+    out = tmp_path / "out"
+    subprocess.run([str(exe), "inverse", str(mot), *map(str, flags), "-o", str(out)], check=True,
+                   capture_output=True)
+    sol = humdyn.inverse_dynamics(mot, **kwargs)
+    for table, file in [("generalized", "inverse_dynamics.csv"), ("reactions", "reactions.csv"),
+                        ("kinetics", "kinetics.csv")]:
+        labels, rows = read_csv(out / file)
+        ours = getattr(sol, table)
+        assert labels == ours.columns, table
+        assert np.array_equal(rows, ours.data), f"{case}: {table} differs"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["notes"] == sol.notes
+    assert summary["model"] == sol.model and summary["mass_kg"] == sol.mass_kg
+    assert summary["grf"]["kind"] == sol.grf
+    assert summary["residual"]["force_rms_n"] == sol.residuals["force_rms_n"]
+    assert summary["residual"]["moment_peak_nm"] == sol.residuals["moment_peak_nm"]
+    if case == "subject":
+        compared = json.loads((out / "comparison.json").read_text())["columns"]
+        assert compared.keys() == sol.comparison.keys()
+        for label, figures in compared.items():
+            for key, value in figures.items():
+                assert value == sol.comparison[label][key] or (value is None and np.isnan(sol.comparison[label][key]))
+        assert max(c["max_abs_difference"] for c in sol.comparison.values()) < 1e-3
+    else:
+        assert sol.comparison is None
+    print(f"{case}: {len(sol.generalized)} frames, the same numbers from the command and the function")
+
+
 def test_inverse_dynamics_of_the_walking_trial_matches_opensim():
     d = data_dir()
     sol = humdyn.inverse_dynamics(d / "subject01_walk_IK.mot", grf=d / "subject01_walk_grf.mot",
@@ -343,11 +450,7 @@ def test_every_function_equals_the_command_line_engine(tmp_path):
     import shutil
     import subprocess
 
-    exe = REPO / "target" / "release" / "humdyn"
-    if not exe.is_file():
-        exe = shutil.which("humdyn")
-    if exe is None:
-        pytest.skip("the humdyn command is not built (cargo build --release -p humdyn-cli)")
+    exe = humdyn_command()
     path = MODELS / "simple_humanoid.urdf"
     model = humdyn.Model.from_urdf(path, floating=True)
     rng = np.random.default_rng(17)

@@ -463,11 +463,10 @@ impl Crate {
                 .iter()
                 .filter(move |r| r.top_import.as_ref().is_some_and(|n| if glob { n == "*" } else { n == name }))
         };
-        for r in imported(false) {
-            if let Some(abs) = self.absolute(&r.module, &r.path) {
-                return self.resolve(&abs, hops + 1).or(Some(file.clone()));
-            }
-            return None; // another crate's item, imported
+        if let Some(r) = imported(false).next() {
+            // an import of this crate's item, else another crate's
+            let abs = self.absolute(&r.module, &r.path)?;
+            return self.resolve(&abs, hops + 1).or(Some(file.clone()));
         }
         for r in imported(true) {
             if let Some(mut abs) = self.absolute(&r.module, &r.path) {
@@ -523,10 +522,10 @@ fn cycles(nodes: &BTreeSet<String>, edges: &[(String, String)]) -> Vec<Vec<Strin
     let names: Vec<&String> = nodes.iter().collect();
     let mut adj = vec![vec![]; nodes.len()];
     for (a, b) in edges {
-        if let (Some(&x), Some(&y)) = (index.get(a.as_str()), index.get(b.as_str())) {
-            if x != y {
-                adj[x].push(y);
-            }
+        if let (Some(&x), Some(&y)) = (index.get(a.as_str()), index.get(b.as_str()))
+            && x != y
+        {
+            adj[x].push(y);
         }
     }
     struct State {

@@ -78,13 +78,21 @@ class InverseDynamics:
     """An inverse-dynamics solution: ``generalized`` (``<coordinate>_moment``
     N·m or ``_force`` N), ``kinematics``, ``reactions``, ``kinetics`` (each
     ``Results``), ``residuals`` (the root residual's RMS and peak, N and
-    N·m, and the body weight) and ``notes``."""
+    N·m, and the body weight), ``notes``, ``model`` (the body in words),
+    ``mass_kg``, ``grf`` (``measured``, ``estimated`` or ``none``) and
+    ``comparison`` (per column of the ``compare`` file: the largest and RMS
+    differences, the RMS as % of its range and the correlation; ``None``
+    without one) — what ``humdyn inverse`` writes."""
 
-    def __init__(self, tables, residuals, notes):
+    def __init__(self, tables, residuals, notes, info):
         for name, (columns, data) in tables:
             setattr(self, name, Results(columns, data))
         self.residuals = dict(residuals)
         self.notes = list(notes)
+        self.model = info["model"]
+        self.mass_kg = info["mass_kg"]
+        self.grf = info["grf"]
+        self.comparison = info.get("comparison")
 
     def __repr__(self):
         return f"InverseDynamics({len(self.generalized)} frames, residual force RMS {self.residuals['force_rms_n']:.2f} N)"
@@ -95,13 +103,19 @@ Path = Union[str, PathLike]
 
 def inverse_dynamics(motion: Path, grf: Optional[Path] = None, loads: Optional[Path] = None,
                      model: Optional[Path] = None, height: Optional[float] = None, mass: Optional[float] = None,
-                     sex: str = "male", filter: str = "butterworth", cutoff: float = 6.0,
-                     order: int = 2) -> "InverseDynamics":
-    """Inverse dynamics of a recorded trial, as ``humdyn inverse``: ``motion``
-    an OpenSim coordinate file, ``grf`` its force plates (``loads`` the
-    ExternalLoads .xml), and either ``model`` (.osim) or ``height`` and
-    ``mass`` (the generic human body; ground reactions estimated without
-    ``grf``). Returns an ``InverseDynamics``."""
+                     sex: str = "male", filter: str = "butterworth", cutoff: float = 6.0, order: int = 2,
+                     scale_to: Optional[Path] = None, grf_cutoff: Optional[float] = None,
+                     compare: Optional[Path] = None) -> "InverseDynamics":
+    """Inverse dynamics of a recorded trial, as ``humdyn inverse`` (the same
+    request, the same results): ``motion`` an OpenSim coordinate file or a
+    BVH file (retargeted onto the human body), ``grf`` its force plates
+    (``loads`` the ExternalLoads .xml; ``grf_cutoff`` Hz low-passes them),
+    and either ``model`` (.osim, or a humdyn human .toml) or ``height`` and
+    ``mass`` (the generic human body, scaled to the segment lengths of
+    ``scale_to``, an .osim model or a .trc marker trial; ground reactions
+    estimated without ``grf``). ``filter``: ``butterworth`` (``cutoff`` Hz,
+    ``order``), ``opensim`` or ``none``. ``compare``: another tool's
+    generalized forces (.sto). Returns an ``InverseDynamics``."""
     opt = lambda p: None if p is None else str(p)
     return InverseDynamics(*_inverse_dynamics(str(motion), opt(grf), opt(loads), opt(model), height, mass, sex,
-                                              filter, cutoff, order))
+                                              filter, cutoff, order, opt(scale_to), grf_cutoff, opt(compare)))

@@ -199,7 +199,7 @@ enum Body {
     Osim(PathBuf),
     /// The human body, how it is fitted to OpenSim's coordinates, and its
     /// description.
-    Human(Model, HumanFit, String),
+    Human(Box<Model>, HumanFit, String),
 }
 
 /// The force plates of a request: their data and external loads.
@@ -310,12 +310,12 @@ impl TrialRequest {
                 if !height.is_finite() {
                     return Err(RequestError::NotHuman(m.clone()).into());
                 }
-                Ok(Body::Human(model, HumanFit::generic(height), format!("human model {}", m.display())))
+                Ok(Body::Human(Box::new(model), HumanFit::generic(height), format!("human model {}", m.display())))
             }
             &Subject::Human { height, mass, sex, ref scale_to } => {
                 let (model, fit, desc) = scaled_human(height, mass, sex, scale_to.as_deref(), notes, header)?;
                 header.push(format!("humdyn_model={desc}"));
-                Ok(Body::Human(model, fit, desc))
+                Ok(Body::Human(Box::new(model), fit, desc))
             }
         }
     }
