@@ -207,16 +207,28 @@ fn title(scene: &Scene, summary: &Value) -> String {
 /// of the run, every key in the table) and `figures` (title, SVG text).
 pub fn write_report(scene: &Scene, summary: &Value, figures: &[(String, String)]) -> String {
     let title = title(scene, summary);
-    let (t0, t1) = (scene.times.first().copied().unwrap_or(0.0), scene.times.last().copied().unwrap_or(0.0));
     let mut h = String::with_capacity(64 * 1024);
-    h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-    h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-    h += "<meta name=\"generator\" content=\"humdyn ";
-    h += env!("CARGO_PKG_VERSION");
-    h += "\">\n";
-    let _ = writeln!(h, "<title>{}</title>", escape(&title));
+    page_head(&mut h, scene, &title);
+    story(&mut h, summary);
+    h += VIEWER_SECTION;
+    figures_section(&mut h, figures);
+    summary_section(&mut h, summary);
+    page_foot(&mut h, scene);
+    h
+}
+
+/// The page's head and header: its title, the style sheet, and a line of
+/// the scene's model, bodies, time span, frames and mass; opens `<main>`.
+fn page_head(h: &mut String, scene: &Scene, title: &str) {
+    let (t0, t1) = (scene.times.first().copied().unwrap_or(0.0), scene.times.last().copied().unwrap_or(0.0));
+    *h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+    *h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+    *h += "<meta name=\"generator\" content=\"humdyn ";
+    *h += env!("CARGO_PKG_VERSION");
+    *h += "\">\n";
+    let _ = writeln!(h, "<title>{}</title>", escape(title));
     let _ = writeln!(h, "<style>\n{CSS}</style>\n</head>\n<body>");
-    let _ = writeln!(h, "<header><h1>{}</h1>", escape(&title));
+    let _ = writeln!(h, "<header><h1>{}</h1>", escape(title));
     let _ = writeln!(
         h,
         "<p class=\"sub\">{} · {} bodies · {:.3}–{:.3} s · {} frames · {:.1} kg</p></header>\n<main>",
@@ -227,11 +239,14 @@ pub fn write_report(scene: &Scene, summary: &Value, figures: &[(String, String)]
         scene.len(),
         scene.total_mass
     );
+}
 
-    // the story: description, expected outcome, outcome
+/// The story, when the summary tells one: description, expected outcome,
+/// outcome.
+fn story(h: &mut String, summary: &Value) {
     let text = |k: &str| summary.get(k).filter(|v| !v.is_null());
     if text("description").is_some() || text("expected").is_some() || text("outcome").is_some() {
-        h += "<section class=\"story\">\n";
+        *h += "<section class=\"story\">\n";
         if let Some(d) = text("description") {
             let _ = writeln!(h, "<div class=\"description\">{}</div>", value_html(d, 0));
         }
@@ -239,28 +254,34 @@ pub fn write_report(scene: &Scene, summary: &Value, figures: &[(String, String)]
             let _ = writeln!(h, "<h2>Expected</h2>\n<div class=\"expected\">{}</div>", value_html(e, 0));
         }
         if let Some(o) = text("outcome") {
-            let badge = match outcome_met(o) {
-                Some(true) => "<span class=\"badge met\">met</span>",
-                Some(false) => "<span class=\"badge unmet\">not met</span>",
-                None => "",
-            };
-            // the flag the badge shows is not repeated in the table
-            let mut o = o.clone();
-            if let Some(m) = o.as_object_mut().filter(|_| !badge.is_empty()) {
-                for k in ["met", "passed", "ok"] {
-                    if m.get(k).is_some_and(Value::is_boolean) {
-                        m.remove(k);
-                        break;
-                    }
-                }
-            }
-            let _ = writeln!(h, "<h2>Outcome {badge}</h2>\n<div class=\"outcome\">{}</div>", value_html(&o, 0));
+            outcome(h, o);
         }
-        h += "</section>\n";
+        *h += "</section>\n";
     }
+}
 
-    // the viewer
-    h += r#"<section class="viewer-section">
+/// The outcome, with a badge when it says whether it was met (the flag the
+/// badge shows is not repeated in the table).
+fn outcome(h: &mut String, o: &Value) {
+    let badge = match outcome_met(o) {
+        Some(true) => "<span class=\"badge met\">met</span>",
+        Some(false) => "<span class=\"badge unmet\">not met</span>",
+        None => "",
+    };
+    let mut o = o.clone();
+    if let Some(m) = o.as_object_mut().filter(|_| !badge.is_empty()) {
+        for k in ["met", "passed", "ok"] {
+            if m.get(k).is_some_and(Value::is_boolean) {
+                m.remove(k);
+                break;
+            }
+        }
+    }
+    let _ = writeln!(h, "<h2>Outcome {badge}</h2>\n<div class=\"outcome\">{}</div>", value_html(&o, 0));
+}
+
+/// The viewer: the canvas, its legend and message, and the controls.
+const VIEWER_SECTION: &str = r#"<section class="viewer-section">
 <h2>Motion</h2>
 <div id="hd-viewer" class="viewer">
 <canvas id="hd-canvas" tabindex="0" aria-label="animated 3D view of the body"></canvas>
@@ -286,38 +307,45 @@ space plays and pauses, ← → step a frame. <code>animation.gltf</code> beside
 </section>
 "#;
 
-    // the figures
-    if !figures.is_empty() {
-        h += "<section class=\"figures\">\n<h2>Figures</h2>\n";
-        for (name, svg) in figures {
-            let svg = svg.trim_start_matches('\u{feff}').trim();
-            let _ = writeln!(
-                h,
-                "<figure><img alt=\"{0}\" src=\"data:image/svg+xml;base64,{1}\"><figcaption>{0}</figcaption></figure>",
-                escape(name),
-                base64(svg.as_bytes())
-            );
-        }
-        h += "</section>\n";
+/// The figures, each an SVG `data:` image with its caption.
+fn figures_section(h: &mut String, figures: &[(String, String)]) {
+    if figures.is_empty() {
+        return;
     }
+    *h += "<section class=\"figures\">\n<h2>Figures</h2>\n";
+    for (name, svg) in figures {
+        let svg = svg.trim_start_matches('\u{feff}').trim();
+        let _ = writeln!(
+            h,
+            "<figure><img alt=\"{0}\" src=\"data:image/svg+xml;base64,{1}\"><figcaption>{0}</figcaption></figure>",
+            escape(name),
+            base64(svg.as_bytes())
+        );
+    }
+    *h += "</section>\n";
+}
 
-    // the summary table
+/// The summary table: every key of the summary but the story's.
+fn summary_section(h: &mut String, summary: &Value) {
     if let Some(o) = summary.as_object() {
         let rest: Vec<(&str, &Value)> =
             o.iter().filter(|(k, _)| !STORY.contains(&k.as_str())).map(|(k, v)| (k.as_str(), v)).collect();
         if !rest.is_empty() {
-            h += "<section class=\"summary\">\n<h2>Summary</h2>\n";
-            h += &table(rest.into_iter(), 0);
-            h += "\n</section>\n";
+            *h += "<section class=\"summary\">\n<h2>Summary</h2>\n";
+            *h += &table(rest.into_iter(), 0);
+            *h += "\n</section>\n";
         }
     }
-    h += "</main>\n<footer>Written by humdyn ";
-    h += env!("CARGO_PKG_VERSION");
-    h += ". Everything this page shows is inside it: it opens without a network.</footer>\n";
+}
+
+/// The footer, the scene's JSON and the viewer's code; closes the page.
+fn page_foot(h: &mut String, scene: &Scene) {
+    *h += "</main>\n<footer>Written by humdyn ";
+    *h += env!("CARGO_PKG_VERSION");
+    *h += ". Everything this page shows is inside it: it opens without a network.</footer>\n";
     let _ =
         writeln!(h, "<script type=\"application/json\" id=\"humdyn-scene\">{}</script>", script_json(&scene.to_json()));
     let _ = writeln!(h, "<script>\n{VIEWER}</script>\n</body>\n</html>");
-    h
 }
 
 #[cfg(test)]

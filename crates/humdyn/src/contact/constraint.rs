@@ -19,13 +19,14 @@
 //! `e_i · v₁(p)` with bias `e_i · (A₁⁰(p) + ω₁ × v₁(p))`; a revolute grip
 //! adds two rows `e_j · ω₁` (`e_j ⊥` the bar axis) with bias `e_j · α₁⁰`.
 
-use super::environment::{Environment, Grip};
-use super::geometry::ContactShape;
+use super::environment::{Contact, Environment, Grip, Handhold, Surface};
+use super::geometry::{ContactShape, Touch};
 use super::lcp::Block;
 use super::status::ContactStatus;
 use crate::Data;
 use crate::algorithms::jacobian::{Reference, point_jacobian_current};
 use crate::model::Model;
+use crate::spatial::{Motion, Transform};
 use nalgebra::{DMatrix, Vector3};
 
 /// What a row constrains.
@@ -154,7 +155,7 @@ pub(crate) fn build(
     data: &mut Data,
     env: &Environment,
     status: &[ContactStatus],
-    touch: &[super::geometry::Touch],
+    touch: &[Touch],
     set: RowSet,
     rows: &mut Rows,
 ) {
@@ -169,8 +170,43 @@ pub(crate) fn build(
             continue;
         }
         let s = &env.surfaces[c.surface];
+        let motion = TouchMotion::new(data, c, s, &touch[k]);
+        let first = rows.m;
+        contact_rows(rows, k, law.friction, status[k], set, &motion);
+        contact_jacobians(model, data, (c.body, s.body), &motion.p, first, rows);
+    }
+    for (h, hold) in env.handholds.iter().enumerate() {
+        handhold_rows(model, data, h, hold, rows);
+    }
+}
+
+/// The motion at a rigid contact's touch: contact body 1 and surface body
+/// 2, from the current kinematics.
+struct TouchMotion {
+    /// The touch point `p`.
+    p: Vector3<f64>,
+    /// The surface's normal `n` there.
+    n: Vector3<f64>,
+    /// The penetration depth.
+    depth: f64,
+    /// The bodies' velocities.
+    v1: Motion<f64>,
+    v2: Motion<f64>,
+    /// The bodies' accelerations with `a = 0`.
+    a1: Motion<f64>,
+    a2: Motion<f64>,
+    /// `v₁(p) − v₂(p)`.
+    w: Vector3<f64>,
+    /// `ṗ = v₁(c₁) − r₁ ω₂ × n`.
+    pdot: Vector3<f64>,
+    /// The surface's frame in the world.
+    xs: Transform<f64>,
+}
+
+impl TouchMotion {
+    /// The motion at the touch `t` of contact `c` with surface `s`.
+    fn new(data: &Data, c: &Contact, s: &Surface, t: &Touch) -> Self {
         let (b1, b2) = (c.body, s.body);
-        let t = &touch[k];
         let (p, n) = (t.point, t.normal);
         let r1 = match c.shape {
             ContactShape::Sphere { radius } => radius,
@@ -181,79 +217,103 @@ pub(crate) fn build(
         let (a1, a2) = (data.acceleration[b1], data.acceleration[b2]);
         let w = v1.linear_at(&p) - v2.linear_at(&p);
         let pdot = v1.linear_at(&c1) - v2.ang.cross(&n) * r1;
-        let bias = |d: &Vector3<f64>| {
-            v2.ang.cross(d).dot(&w)
-                + d.dot(&(a1.linear_at(&p) - a2.linear_at(&p)))
-                + d.dot(&(v1.ang - v2.ang).cross(&pdot))
-        };
         let xs = data.placement[b2] * s.placement;
-        let tangents = [xs.rot.column(0).into_owned(), xs.rot.column(1).into_owned()];
-        let first = rows.m;
-        match (set, status[k]) {
-            (RowSet::Dynamics, ContactStatus::Slip { direction }) => {
-                let vt = w - n * w.dot(&n);
-                let u = (vt + direction * SLIP_REGULARISATION).try_normalize(0.0).unwrap_or(direction);
-                let r = rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n - u * law.friction);
-                rows.friction[r] = law.friction;
-            }
-            (RowSet::Impact(_), _) | (_, ContactStatus::Stick { .. }) => {
-                // a sticking contact's tangential residual: its offset from
-                // the anchor (so that it cannot creep)
-                let offset = match status[k] {
-                    ContactStatus::Stick { anchor } => p - xs.act_point(&anchor),
-                    _ => Vector3::zeros(),
-                };
-                let r = rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n);
-                rows.friction[r] = law.friction;
-                for (j, d) in tangents.iter().enumerate() {
-                    rows.push(RowKind::Tangent(k, j), *d, bias(d), d.dot(&offset), *d);
-                }
-            }
-            _ => {
-                rows.push(RowKind::Normal(k), n, bias(&n), -t.depth, n);
+        TouchMotion { p, n, depth: t.depth, v1, v2, a1, a2, w, pdot, xs }
+    }
+
+    /// `J̇ v` of the row along `d` (fixed in body 2): see the module notes.
+    fn bias(&self, d: &Vector3<f64>) -> f64 {
+        let (p, v1, v2, a1, a2) = (&self.p, &self.v1, &self.v2, &self.a1, &self.a2);
+        v2.ang.cross(d).dot(&self.w)
+            + d.dot(&(a1.linear_at(p) - a2.linear_at(p)))
+            + d.dot(&(v1.ang - v2.ang).cross(&self.pdot))
+    }
+}
+
+/// Pushes the rows of rigid contact `k` (friction coefficient `friction`,
+/// status `status`), their `J` and `B` zero: the normal alone (a slipping
+/// contact's in the dynamics with its friction in the force direction, or
+/// an open one's), or the normal and the two tangents of the surface (a
+/// sticking contact's, or at an impact), the tangents' residual the offset
+/// from the anchor.
+fn contact_rows(rows: &mut Rows, k: usize, friction: f64, status: ContactStatus, set: RowSet, m: &TouchMotion) {
+    let (p, n) = (m.p, m.n);
+    match (set, status) {
+        (RowSet::Dynamics, ContactStatus::Slip { direction }) => {
+            let w = m.w;
+            let vt = w - n * w.dot(&n);
+            let u = (vt + direction * SLIP_REGULARISATION).try_normalize(0.0).unwrap_or(direction);
+            let r = rows.push(RowKind::Normal(k), n, m.bias(&n), -m.depth, n - u * friction);
+            rows.friction[r] = friction;
+        }
+        (RowSet::Impact(_), _) | (_, ContactStatus::Stick { .. }) => {
+            let tangents = [m.xs.rot.column(0).into_owned(), m.xs.rot.column(1).into_owned()];
+            // a sticking contact's tangential residual: its offset from
+            // the anchor (so that it cannot creep)
+            let offset = match status {
+                ContactStatus::Stick { anchor } => p - m.xs.act_point(&anchor),
+                _ => Vector3::zeros(),
+            };
+            let r = rows.push(RowKind::Normal(k), n, m.bias(&n), -m.depth, n);
+            rows.friction[r] = friction;
+            for (j, d) in tangents.iter().enumerate() {
+                rows.push(RowKind::Tangent(k, j), *d, m.bias(d), d.dot(&offset), *d);
             }
         }
-        for (body, sign) in [(b1, 1.0), (b2, -1.0)] {
-            if body == 0 {
-                continue;
-            }
-            point_jacobian_current(model, data, body, &p, Reference::LocalWorldAligned);
-            for r in first..rows.m {
-                let d = rows.dir[r];
-                add_row(&mut rows.j, r, &data.jacobian, &(d * sign), false);
-                add_row(&mut rows.b, r, &data.jacobian, &(rows.force[r] * sign), false);
-            }
+        _ => {
+            rows.push(RowKind::Normal(k), n, m.bias(&n), -m.depth, n);
         }
     }
-    for (h, hold) in env.handholds.iter().enumerate() {
-        let x = data.placement[hold.body];
-        let p = x.act_point(&hold.point);
-        let (v1, a1) = (data.velocity[hold.body], data.acceleration[hold.body]);
-        let vp = v1.linear_at(&p);
-        let first = rows.m;
-        for (j, e) in [Vector3::x(), Vector3::y(), Vector3::z()].iter().enumerate() {
-            rows.push(
-                RowKind::Hold(h, j),
-                *e,
-                e.dot(&(a1.linear_at(&p) + v1.ang.cross(&vp))),
-                p[j] - hold.anchor[j],
-                *e,
-            );
+}
+
+/// Fills `J` and `B` of the contact rows from `first` on: the relative
+/// motion at `p` of `bodies` (the contact's, plus; the surface's, minus;
+/// the world's not at all).
+fn contact_jacobians(
+    model: &Model,
+    data: &mut Data,
+    (b1, b2): (usize, usize),
+    p: &Vector3<f64>,
+    first: usize,
+    rows: &mut Rows,
+) {
+    for (body, sign) in [(b1, 1.0), (b2, -1.0)] {
+        if body == 0 {
+            continue;
         }
-        point_jacobian_current(model, data, hold.body, &p, Reference::LocalWorldAligned);
+        point_jacobian_current(model, data, body, p, Reference::LocalWorldAligned);
         for r in first..rows.m {
-            let e = rows.force[r];
-            add_row(&mut rows.j, r, &data.jacobian, &e, false);
-            add_row(&mut rows.b, r, &data.jacobian, &e, false);
+            let d = rows.dir[r];
+            add_row(&mut rows.j, r, &data.jacobian, &(d * sign), false);
+            add_row(&mut rows.b, r, &data.jacobian, &(rows.force[r] * sign), false);
         }
-        if let Grip::Revolute { axis } = hold.grip {
-            let now = x.rot * hold.body_axis;
-            let across = axis.cross(&now);
-            for (j, e) in across_axes(&axis).iter().enumerate() {
-                let r = rows.push(RowKind::Hold(h, 3 + j), *e, e.dot(&a1.ang), e.dot(&across), *e);
-                add_row(&mut rows.j, r, &data.jacobian, e, true);
-                add_row(&mut rows.b, r, &data.jacobian, e, true);
-            }
+    }
+}
+
+/// Pushes and fills the rows of handhold `h`: its point's three world
+/// directions, and a revolute grip's two turning rows across the bar.
+fn handhold_rows(model: &Model, data: &mut Data, h: usize, hold: &Handhold, rows: &mut Rows) {
+    let x = data.placement[hold.body];
+    let p = x.act_point(&hold.point);
+    let (v1, a1) = (data.velocity[hold.body], data.acceleration[hold.body]);
+    let vp = v1.linear_at(&p);
+    let first = rows.m;
+    for (j, e) in [Vector3::x(), Vector3::y(), Vector3::z()].iter().enumerate() {
+        rows.push(RowKind::Hold(h, j), *e, e.dot(&(a1.linear_at(&p) + v1.ang.cross(&vp))), p[j] - hold.anchor[j], *e);
+    }
+    point_jacobian_current(model, data, hold.body, &p, Reference::LocalWorldAligned);
+    for r in first..rows.m {
+        let e = rows.force[r];
+        add_row(&mut rows.j, r, &data.jacobian, &e, false);
+        add_row(&mut rows.b, r, &data.jacobian, &e, false);
+    }
+    if let Grip::Revolute { axis } = hold.grip {
+        let now = x.rot * hold.body_axis;
+        let across = axis.cross(&now);
+        for (j, e) in across_axes(&axis).iter().enumerate() {
+            let r = rows.push(RowKind::Hold(h, 3 + j), *e, e.dot(&a1.ang), e.dot(&across), *e);
+            add_row(&mut rows.j, r, &data.jacobian, e, true);
+            add_row(&mut rows.b, r, &data.jacobian, e, true);
         }
     }
 }

@@ -322,20 +322,6 @@ impl Environment {
     /// Checks indices and parameters against `model`.
     pub fn check(&self, model: &Model) -> Result<(), EnvironmentError> {
         let nb = model.nbodies();
-        let index = |item: &str, what, index: usize, count: usize| {
-            if index >= count {
-                Err(EnvironmentError::Index { item: item.to_string(), what, index, count })
-            } else {
-                Ok(())
-            }
-        };
-        let param = |item: &str, field, value: f64, ok: bool, expected| {
-            if ok {
-                Ok(())
-            } else {
-                Err(EnvironmentError::Parameter { item: item.to_string(), field, value, expected })
-            }
-        };
         if !(self.penetration_bound.is_finite() && self.penetration_bound > 0.0) {
             return Err(EnvironmentError::Parameter {
                 item: "environment".into(),
@@ -345,9 +331,9 @@ impl Environment {
             });
         }
         for s in &self.surfaces {
-            index(&format!("surface `{}`", s.name), "body", s.body, nb)?;
+            check_index(&format!("surface `{}`", s.name), "body", s.body, nb)?;
             if let SurfaceShape::Sphere { radius } = s.shape {
-                param(
+                check_parameter(
                     &s.name,
                     "radius",
                     radius,
@@ -357,73 +343,113 @@ impl Environment {
             }
         }
         for (k, c) in self.contacts.iter().enumerate() {
-            let item = format!("contact `{}`", c.name);
-            if self.contacts[..k].iter().any(|o| o.name == c.name) {
-                return Err(EnvironmentError::Duplicate("contacts", c.name.clone()));
-            }
-            index(&item, "body", c.body, nb)?;
-            index(&item, "surface", c.surface, self.surfaces.len())?;
-            if c.body == self.surfaces[c.surface].body {
-                return Err(EnvironmentError::Parameter {
-                    item,
-                    field: "surface",
-                    value: c.surface as f64,
-                    expected: "a contact cannot touch a surface on its own body",
-                });
-            }
-            if !c.shape.is_valid() {
-                return Err(EnvironmentError::Parameter {
-                    item,
-                    field: "shape",
-                    value: f64::NAN,
-                    expected: "expected finite positive dimensions",
-                });
-            }
-            if let Err((field, value)) = c.law.check() {
-                return Err(EnvironmentError::Parameter { item, field, value, expected: "out of range" });
-            }
-            if c.law.rigid().is_some() {
-                if !matches!(c.shape, ContactShape::Point | ContactShape::Sphere { .. }) {
-                    return Err(EnvironmentError::Parameter {
-                        item,
-                        field: "shape",
-                        value: f64::NAN,
-                        expected: "a rigid contact is a point or a sphere (an ellipsoid needs the compliant law)",
-                    });
-                }
-                if !matches!(self.surfaces[c.surface].shape, SurfaceShape::Plane) {
-                    return Err(EnvironmentError::Parameter {
-                        item,
-                        field: "surface",
-                        value: c.surface as f64,
-                        expected: "a rigid contact touches a plane (a ball surface needs the compliant law)",
-                    });
-                }
-            }
+            self.check_contact(k, c, nb)?;
         }
         for (k, h) in self.handholds.iter().enumerate() {
-            let item = format!("handhold `{}`", h.name);
-            if self.handholds[..k].iter().any(|o| o.name == h.name) {
-                return Err(EnvironmentError::Duplicate("handholds", h.name.clone()));
-            }
-            index(&item, "body", h.body, nb)?;
-            if h.body == 0 {
-                return Err(EnvironmentError::Parameter {
-                    item,
-                    field: "body",
-                    value: 0.0,
-                    expected: "the world cannot hold a handhold",
-                });
-            }
-            let finite = h.point.iter().chain(h.anchor.iter()).all(|x| x.is_finite());
-            param(&item, "anchor", f64::NAN, finite, "expected finite coordinates in m")?;
-            if let Grip::Revolute { axis } = h.grip {
-                let n = axis.norm();
-                param(&item, "axis", n, n.is_finite() && (n - 1.0).abs() < 1e-9, "expected a unit vector")?;
-            }
+            self.check_handhold(k, h, nb)?;
         }
         Ok(())
     }
+
+    /// Checks contact `k`, `c`, on a model of `nb` bodies: a name of its
+    /// own, its body and surface, its shape and law, and a rigid contact's
+    /// point or sphere on a plane.
+    fn check_contact(&self, k: usize, c: &Contact, nb: usize) -> Result<(), EnvironmentError> {
+        let item = format!("contact `{}`", c.name);
+        if self.contacts[..k].iter().any(|o| o.name == c.name) {
+            return Err(EnvironmentError::Duplicate("contacts", c.name.clone()));
+        }
+        check_index(&item, "body", c.body, nb)?;
+        check_index(&item, "surface", c.surface, self.surfaces.len())?;
+        if c.body == self.surfaces[c.surface].body {
+            return Err(EnvironmentError::Parameter {
+                item,
+                field: "surface",
+                value: c.surface as f64,
+                expected: "a contact cannot touch a surface on its own body",
+            });
+        }
+        if !c.shape.is_valid() {
+            return Err(EnvironmentError::Parameter {
+                item,
+                field: "shape",
+                value: f64::NAN,
+                expected: "expected finite positive dimensions",
+            });
+        }
+        if let Err((field, value)) = c.law.check() {
+            return Err(EnvironmentError::Parameter { item, field, value, expected: "out of range" });
+        }
+        if c.law.rigid().is_some() {
+            self.check_rigid(item, c)?;
+        }
+        Ok(())
+    }
+
+    /// Checks that rigid contact `c` (named `item`) is a point or a sphere
+    /// touching a plane.
+    fn check_rigid(&self, item: String, c: &Contact) -> Result<(), EnvironmentError> {
+        if !matches!(c.shape, ContactShape::Point | ContactShape::Sphere { .. }) {
+            return Err(EnvironmentError::Parameter {
+                item,
+                field: "shape",
+                value: f64::NAN,
+                expected: "a rigid contact is a point or a sphere (an ellipsoid needs the compliant law)",
+            });
+        }
+        if !matches!(self.surfaces[c.surface].shape, SurfaceShape::Plane) {
+            return Err(EnvironmentError::Parameter {
+                item,
+                field: "surface",
+                value: c.surface as f64,
+                expected: "a rigid contact touches a plane (a ball surface needs the compliant law)",
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks handhold `k`, `h`, on a model of `nb` bodies: a name of its
+    /// own, a body that is not the world, finite points, a revolute grip's
+    /// unit axis.
+    fn check_handhold(&self, k: usize, h: &Handhold, nb: usize) -> Result<(), EnvironmentError> {
+        let item = format!("handhold `{}`", h.name);
+        if self.handholds[..k].iter().any(|o| o.name == h.name) {
+            return Err(EnvironmentError::Duplicate("handholds", h.name.clone()));
+        }
+        check_index(&item, "body", h.body, nb)?;
+        if h.body == 0 {
+            return Err(EnvironmentError::Parameter {
+                item,
+                field: "body",
+                value: 0.0,
+                expected: "the world cannot hold a handhold",
+            });
+        }
+        let finite = h.point.iter().chain(h.anchor.iter()).all(|x| x.is_finite());
+        check_parameter(&item, "anchor", f64::NAN, finite, "expected finite coordinates in m")?;
+        if let Grip::Revolute { axis } = h.grip {
+            let n = axis.norm();
+            check_parameter(&item, "axis", n, n.is_finite() && (n - 1.0).abs() < 1e-9, "expected a unit vector")?;
+        }
+        Ok(())
+    }
+}
+
+/// Refuses `index` (of `what`, in `item`) when there are only `count`.
+fn check_index(item: &str, what: &'static str, index: usize, count: usize) -> Result<(), EnvironmentError> {
+    if index >= count { Err(EnvironmentError::Index { item: item.to_string(), what, index, count }) } else { Ok(()) }
+}
+
+/// Refuses parameter `field` of `item` at `value` unless `ok`, saying what
+/// is `expected`.
+fn check_parameter(
+    item: &str,
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), EnvironmentError> {
+    if ok { Ok(()) } else { Err(EnvironmentError::Parameter { item: item.to_string(), field, value, expected }) }
 }
 
 /// A rotation whose +z axis is `normal` (normalised; +z when zero).

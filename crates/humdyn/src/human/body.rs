@@ -296,17 +296,82 @@ fn check_options(o: &HumanOptions) -> Result<(), HumanError> {
 /// Lays out the body in S.
 fn layout(o: &HumanOptions) -> Layout {
     let t: &DeLeva = table_of(o.sex);
-    let h = o.height;
-    let given = &o.lengths;
-    let scale = h / (t.stature_mm / 1000.0);
-    let len = |p: &SegmentParameters| p.length_mm / 1000.0 * scale;
-    let mass_of = |p: &SegmentParameters| o.mass * p.mass_percent / t.total_mass_percent();
-    let z = Vector3::z();
-    let up = |v: f64| z * v;
+    let table = Scaled { t, scale: o.height / (t.stature_mm / 1000.0), mass: o.mass };
+    let axis = axis(o, &table);
+    let mut segments = trunk(&table, &axis);
+    segments.extend(head_and_neck(o.height, &table, &axis));
+    let (l_hand, shoulder_shift) = arms(o, &table, &axis, &mut segments);
+    let feet = legs(o, &table, &axis, &mut segments);
+    balance_masses(&mut segments, o.mass);
+    let sites = landmarks(o.height, &segments, feet, [axis.cerv, axis.xyph, axis.vert], l_hand, shoulder_shift);
+    Layout { segments, sites, pelvis_height: axis.hip_h, stature: axis.vert.z }
+}
 
-    // heights on the axis through the mid-hip point; the table's (…0) fix
-    // the trunk and head, the given lengths replace the legs' and trunk's
-    // (every shift below is exactly zero when nothing is given)
+/// de Leva's table for the subject: lengths scaled by the stature, masses
+/// by the body mass.
+struct Scaled<'a> {
+    t: &'a DeLeva,
+    /// The stature over the table's.
+    scale: f64,
+    /// The body mass, kg.
+    mass: f64,
+}
+
+impl Scaled<'_> {
+    /// A segment's length, m.
+    fn len(&self, p: &SegmentParameters) -> f64 {
+        p.length_mm / 1000.0 * self.scale
+    }
+
+    /// A segment's mass, kg.
+    fn mass_of(&self, p: &SegmentParameters) -> f64 {
+        self.mass * p.mass_percent / self.t.total_mass_percent()
+    }
+}
+
+/// `v` m up (along S's z).
+fn up(v: f64) -> Vector3<f64> {
+    Vector3::z() * v
+}
+
+/// A name on one side: `base_side`.
+fn sided(base: &str, side: &str) -> String {
+    format!("{base}_{side}")
+}
+
+/// The sides: name and the sign of S's y.
+const SIDES: [(&str, f64); 2] = [("r", -1.0), ("l", 1.0)];
+
+/// Heights and lengths on the axis through the mid-hip point (the table's
+/// `…0`, and those the given lengths make).
+struct Axis {
+    /// The ankle joint centre's height, m.
+    ankle_h: f64,
+    l_shank: f64,
+    l_thigh: f64,
+    /// The hip joint centres' height as the table has it, and as built.
+    hip_h0: f64,
+    hip_h: f64,
+    /// The trunk's length over the table's.
+    k_trunk: f64,
+    /// C7 to the gonion level, and C7 to the vertex.
+    l_neck: f64,
+    l_head_neck: f64,
+    /// Mid-hip, omphalion, xiphion, C7, gonion level and vertex, in S.
+    midh: Vector3<f64>,
+    omph: Vector3<f64>,
+    xyph: Vector3<f64>,
+    cerv: Vector3<f64>,
+    gonion: Vector3<f64>,
+    vert: Vector3<f64>,
+}
+
+/// The heights on the axis through the mid-hip point: the table's (…0)
+/// fix the trunk and head, the given lengths replace the legs' and trunk's
+/// (every shift they make is exactly zero when nothing is given).
+fn axis(o: &HumanOptions, table: &Scaled) -> Axis {
+    let (t, h, given) = (table.t, o.height, &o.lengths);
+    let len = |p: &SegmentParameters| table.len(p);
     let ankle_h0 = dc::ANKLE_HEIGHT * h;
     let (l_shank0, l_thigh0) = (len(&t.shank), len(&t.thigh));
     let hip_h0 = ankle_h0 + l_shank0 + l_thigh0;
@@ -324,26 +389,56 @@ fn layout(o: &HumanOptions) -> Layout {
     );
     let k_trunk = given.trunk.map_or(1.0, |l| l / (l_lpt0 + l_mpt0 + l_upt0));
     let (l_lpt, l_mpt, l_upt) = (l_lpt0 * k_trunk, l_mpt0 * k_trunk, l_upt0 * k_trunk);
-    let l_neck = (t.head.length_mm - t.head_to_gonion.length_mm) / 1000.0 * scale * k_axial;
+    let l_neck = (t.head.length_mm - t.head_to_gonion.length_mm) / 1000.0 * table.scale * k_axial;
     let midh = up(hip_h);
     let omph = midh + up(l_lpt);
     let xyph = omph + up(l_mpt);
     let cerv = xyph + up(l_upt);
     let gonion = cerv + up(l_neck);
     let vert = cerv + up(l_head_neck);
+    Axis {
+        ankle_h,
+        l_shank,
+        l_thigh,
+        hip_h0,
+        hip_h,
+        k_trunk,
+        l_neck,
+        l_head_neck,
+        midh,
+        omph,
+        xyph,
+        cerv,
+        gonion,
+        vert,
+    }
+}
 
+/// The pelvis, lower and upper torso: de Leva's trunk rows, which run top
+/// to bottom; each origin is the bottom.
+fn trunk(table: &Scaled, axis: &Axis) -> Vec<Segment> {
+    let t = table.t;
+    let (midh, omph, xyph, cerv) = (axis.midh, axis.omph, axis.xyph, axis.cerv);
     let mut segments = vec![];
     for (name, parent, joint, p, top, bottom) in [
         ("pelvis", "world", "root", &t.lower_trunk, omph, midh),
         ("lower_torso", "pelvis", "waist", &t.middle_trunk, xyph, omph),
         ("upper_torso", "lower_torso", "upper_lower_torso", &t.upper_trunk, cerv, xyph),
     ] {
-        // de Leva's trunk rows run top to bottom; the origin is the bottom
         let names = [name, parent, joint].map(String::from);
-        segments.push(table_segment(names, p, mass_of(p), top, bottom, bottom, Orientation::Upright));
+        segments.push(table_segment(names, p, table.mass_of(p), top, bottom, bottom, Orientation::Upright));
     }
-    // head and neck: de Leva's VERT–CERV segment split at the gonion level
-    let m_hn = mass_of(&t.head);
+    segments
+}
+
+/// The neck and the head: de Leva's VERT–CERV segment split at the gonion
+/// level, the neck a uniform cylinder, the head the rest (see the module
+/// notes); `h` is the stature.
+fn head_and_neck(h: f64, table: &Scaled, axis: &Axis) -> [Segment; 2] {
+    let t = table.t;
+    let (cerv, gonion, vert) = (axis.cerv, axis.gonion, axis.vert);
+    let (l_neck, l_head_neck) = (axis.l_neck, axis.l_head_neck);
+    let m_hn = table.mass_of(&t.head);
     let r_hn = radii(&t.head);
     let com_hn = vert - up(l_head_neck * t.head.com_percent / 100.0);
     let moments_hn =
@@ -360,7 +455,7 @@ fn layout(o: &HumanOptions) -> Layout {
     let transverse = |i: f64| i - (i_neck_t + m_neck * d_neck * d_neck) - m_head * d_head * d_head;
     let head_moments = Vector3::new(transverse(moments_hn.x), transverse(moments_hn.y), moments_hn.z - i_neck_l);
     let (a_hn, b_hn) = equivalent_widths(r_hn, l_head_neck);
-    segments.push(Segment {
+    let neck = Segment {
         name: "neck".into(),
         parent: "upper_torso".into(),
         joint: "neck_upper_torso".into(),
@@ -371,8 +466,8 @@ fn layout(o: &HumanOptions) -> Layout {
         moments: Vector3::new(i_neck_t, i_neck_t, i_neck_l),
         shape_centre: com_neck,
         semi_axes: Vector3::new(r_neck, r_neck, l_neck / 2.0),
-    });
-    segments.push(Segment {
+    };
+    let head = Segment {
         name: "head".into(),
         parent: "neck".into(),
         joint: "head_neck".into(),
@@ -383,68 +478,79 @@ fn layout(o: &HumanOptions) -> Layout {
         moments: head_moments,
         shape_centre: (gonion + vert) / 2.0,
         semi_axes: Vector3::new(a_hn, b_hn, (vert - gonion).norm() / 2.0),
-    });
+    };
+    [neck, head]
+}
 
-    // arms, hanging, palms forward; the shoulders ride on the trunk, at
-    // their table height's fraction of it above the mid-hip point
+/// The arms, hanging, palms forward, into `segments`; the shoulders ride
+/// on the trunk, at their table height's fraction of it above the mid-hip
+/// point. Returns the hand's length and how far the shoulders moved up
+/// from their table height.
+fn arms(o: &HumanOptions, table: &Scaled, axis: &Axis, segments: &mut Vec<Segment>) -> (f64, f64) {
+    let (t, h, given) = (table.t, o.height, &o.lengths);
     let shoulder_y = (dc::SHOULDER_WIDTH / 2.0 - SHOULDER_INSIDE_ACROMION) * h;
     let shoulder_z0 = (dc::SHOULDER_HEIGHT - SHOULDER_BELOW_ACROMION) * h;
-    let shoulder_shift = (hip_h - hip_h0) + (shoulder_z0 - hip_h0) * (k_trunk - 1.0);
+    let shoulder_shift = (axis.hip_h - axis.hip_h0) + (shoulder_z0 - axis.hip_h0) * (axis.k_trunk - 1.0);
     let shoulder_z = shoulder_z0 + shoulder_shift;
     let (l_ua, l_fa, l_hand) = (
-        given.upper_arm.unwrap_or_else(|| len(&t.upper_arm)),
-        given.forearm.unwrap_or_else(|| len(&t.forearm)),
-        len(&t.hand),
+        given.upper_arm.unwrap_or_else(|| table.len(&t.upper_arm)),
+        given.forearm.unwrap_or_else(|| table.len(&t.forearm)),
+        table.len(&t.hand),
     );
-    let hip_y = given.hip_separation.map_or(HIP_HALF_SEPARATION * h, |s| s / 2.0);
-    let sides: [(&str, f64); 2] = [("r", -1.0), ("l", 1.0)];
-    let name = |base: &str, side: &str| format!("{base}_{side}");
-    for (side, sign) in sides {
+    for (side, sign) in SIDES {
         let sjc = Vector3::new(0.0, sign * shoulder_y, shoulder_z);
         let ejc = sjc - up(l_ua);
         let wjc = ejc - up(l_fa);
         let dac3 = wjc - up(l_hand);
         for (names, p, proximal, distal) in [
-            ([name("upper_arm", side), "upper_torso".into(), name("shoulder", side)], &t.upper_arm, sjc, ejc),
-            ([name("forearm", side), name("upper_arm", side), name("elbow", side)], &t.forearm, ejc, wjc),
-            ([name("hand", side), name("forearm", side), name("wrist", side)], &t.hand, wjc, dac3),
+            ([sided("upper_arm", side), "upper_torso".into(), sided("shoulder", side)], &t.upper_arm, sjc, ejc),
+            ([sided("forearm", side), sided("upper_arm", side), sided("elbow", side)], &t.forearm, ejc, wjc),
+            ([sided("hand", side), sided("forearm", side), sided("wrist", side)], &t.hand, wjc, dac3),
         ] {
-            segments.push(table_segment(names, p, mass_of(p), proximal, distal, proximal, Orientation::Upright));
+            segments.push(table_segment(names, p, table.mass_of(p), proximal, distal, proximal, Orientation::Upright));
         }
     }
-    // legs and feet
-    let l_foot = given.foot.unwrap_or_else(|| len(&t.foot));
+    (l_hand, shoulder_shift)
+}
+
+/// The legs and feet into `segments`: the hip joint centres either side of
+/// the mid-hip point, each foot's origin at the ankle, its long axis heel
+/// → toe. Returns the feet's dimensions.
+fn legs(o: &HumanOptions, table: &Scaled, axis: &Axis, segments: &mut Vec<Segment>) -> Feet {
+    let (t, h, given) = (table.t, o.height, &o.lengths);
+    let hip_y = given.hip_separation.map_or(HIP_HALF_SEPARATION * h, |s| s / 2.0);
+    let l_foot = given.foot.unwrap_or_else(|| table.len(&t.foot));
     let heel_behind = given.heel_behind_ankle.unwrap_or(HEEL_BEHIND_ANKLE * l_foot);
-    let foot_axis = FOOT_AXIS_HEIGHT * ankle_h;
-    for (side, sign) in sides {
-        let hjc = Vector3::new(0.0, sign * hip_y, hip_h);
-        let kjc = hjc - up(l_thigh);
-        let ajc = kjc - up(l_shank);
+    let foot_axis = FOOT_AXIS_HEIGHT * axis.ankle_h;
+    for (side, sign) in SIDES {
+        let hjc = Vector3::new(0.0, sign * hip_y, axis.hip_h);
+        let kjc = hjc - up(axis.l_thigh);
+        let ajc = kjc - up(axis.l_shank);
         let heel = Vector3::new(-heel_behind, sign * hip_y, foot_axis);
         let toe = heel + Vector3::x() * l_foot;
         for (names, p, proximal, distal) in [
-            ([name("thigh", side), "pelvis".into(), name("hip", side)], &t.thigh, hjc, kjc),
-            ([name("calf", side), name("thigh", side), name("knee", side)], &t.shank, kjc, ajc),
+            ([sided("thigh", side), "pelvis".into(), sided("hip", side)], &t.thigh, hjc, kjc),
+            ([sided("calf", side), sided("thigh", side), sided("knee", side)], &t.shank, kjc, ajc),
         ] {
-            segments.push(table_segment(names, p, mass_of(p), proximal, distal, proximal, Orientation::Upright));
+            segments.push(table_segment(names, p, table.mass_of(p), proximal, distal, proximal, Orientation::Upright));
         }
-        // the foot: origin at the ankle, long axis heel → toe
-        let names = [name("foot", side), name("calf", side), name("ankle", side)];
-        segments.push(table_segment(names, &t.foot, mass_of(&t.foot), heel, toe, ajc, Orientation::Foot));
+        let names = [sided("foot", side), sided("calf", side), sided("ankle", side)];
+        segments.push(table_segment(names, &t.foot, table.mass_of(&t.foot), heel, toe, ajc, Orientation::Foot));
     }
+    Feet { length: l_foot, heel_behind }
+}
 
-    // the last segment takes the remainder, so that the masses, summed in
-    // tree order, give the body mass exactly (the difference is exact:
-    // the rest is within a factor two of the whole)
+/// Gives the last segment the remainder of the body mass `mass`, so that
+/// the masses, summed in tree order, give it exactly (the difference is
+/// exact: the rest is within a factor two of the whole); its moments
+/// follow its mass.
+fn balance_masses(segments: &mut [Segment], mass: f64) {
     let n = segments.len();
     let rest = segments[..n - 1].iter().fold(0.0, |m, s| m + s.mass);
     let last = &mut segments[n - 1];
-    let ratio = (o.mass - rest) / last.mass;
+    let ratio = (mass - rest) / last.mass;
     last.mass *= ratio;
     last.moments *= ratio;
-    let feet = Feet { length: l_foot, heel_behind };
-    let sites = landmarks(h, &segments, feet, [cerv, xyph, vert], l_hand, shoulder_shift);
-    Layout { segments, sites, pelvis_height: hip_h, stature: vert.z }
 }
 
 /// The foot's length and the heel's distance behind the ankle, m.
@@ -565,26 +671,34 @@ pub fn human(o: &HumanOptions) -> Result<Model, HumanError> {
     check_options(o)?;
     let lay = layout(o);
     let segs = &lay.segments;
-    let by_name = |n: &str| segs.iter().find(|s| s.name == n);
-    let above_waist = ["lower_torso", "upper_torso", "neck", "head"]
-        .into_iter()
-        .chain(HUMAN_BODIES.iter().copied().filter(|n| n.contains("arm") || n.starts_with("hand")))
-        .collect::<Vec<_>>();
-    let above_spine: Vec<&str> = above_waist.iter().copied().filter(|&n| n != "lower_torso").collect();
-    let spring = |joint_origin: &Vector3<f64>, names: &[&str], translation: bool| {
-        let (m, c, i) = subtree(segs, names, joint_origin);
-        let h = (c.z - joint_origin.z).max(0.01);
-        let k_rot = o.tissue_stiffness * TOPPLING_MARGIN * m * G * h;
-        let c_rot = 2.0 * DAMPING_RATIO * (k_rot * i).sqrt();
-        let k_t = o.tissue_stiffness * m * G / SPRING_COMPRESSION;
-        let c_t = 2.0 * DAMPING_RATIO * (k_t * m).sqrt();
-        if translation {
-            ([k_rot, k_rot, k_rot, k_t, k_t, k_t].to_vec(), [c_rot, c_rot, c_rot, c_t, c_t, c_t].to_vec())
-        } else {
-            (vec![k_rot; 3], vec![c_rot; 3])
+    let mut b = ModelBuilder::new(model_name(o));
+    for s in segs {
+        b.add_body(body_spec(o, segs, s));
+        b.add_shape(
+            &s.name,
+            Transform::from_translation(s.local(&s.shape_centre)),
+            Geometry::Ellipsoid { semi_axes: s.semi_axes },
+        );
+    }
+    for (name, body, p) in &lay.sites {
+        if let Some(s) = segment(segs, body) {
+            b.add_site(name, body, Transform::from_translation(s.local(p)));
         }
-    };
-    let mut b = ModelBuilder::new(format!(
+    }
+    b.chains(chains(o));
+    add_standing_pose(&mut b, lay.pelvis_height)?;
+    Ok(b.build()?)
+}
+
+/// The segment named `n`.
+fn segment<'a>(segs: &'a [Segment], n: &str) -> Option<&'a Segment> {
+    segs.iter().find(|s| s.name == n)
+}
+
+/// The model's name: sex, height, mass, and `_scaled` when lengths are
+/// given.
+fn model_name(o: &HumanOptions) -> String {
+    format!(
         "human_{}_{}m_{}kg{}",
         match o.sex {
             Sex::Male => "male",
@@ -593,105 +707,170 @@ pub fn human(o: &HumanOptions) -> Result<Model, HumanError> {
         o.height,
         o.mass,
         if o.lengths.is_empty() { "" } else { "_scaled" }
-    ));
-    let three_dof = || match o.three_dof {
+    )
+}
+
+/// The body of segment `s`: its joint, its mass properties, the limits of
+/// its joint and its soft tissue.
+fn body_spec(o: &HumanOptions, segs: &[Segment], s: &Segment) -> BodySpec {
+    let (joint_placement, kind) = joint(o, segs, s);
+    let (mass, com, inertia) = mass_properties(o, s);
+    let spec = BodySpec::new(&s.name, &s.parent, &s.joint, kind.clone(), joint_placement, mass, com, inertia);
+    let spec = with_limits(spec, &s.joint, &kind);
+    with_soft_tissue(spec, o, segs, s, &kind)
+}
+
+/// The joint of segment `s`: its placement on its parent and its type
+/// (free on the world).
+fn joint(o: &HumanOptions, segs: &[Segment], s: &Segment) -> (Transform<f64>, JointType<f64>) {
+    match segment(segs, &s.parent) {
+        None => (Transform::identity(), JointType::Free),
+        Some(p) => {
+            let rot = p.orientation.matrix().transpose() * s.orientation.matrix();
+            let placement = Transform::new(rot, p.local(&s.origin));
+            (placement, joint_type(o, &s.joint))
+        }
+    }
+}
+
+/// The type of the joint named `joint` (not the root's): the spine's six
+/// dofs on springs (fixed with a rigid spine), revolute knees and ankles
+/// (and elbows when asked), three rotations for the rest.
+fn joint_type(o: &HumanOptions, joint: &str) -> JointType<f64> {
+    match joint {
+        "waist" => three_dof(o),
+        "upper_lower_torso" | "neck_upper_torso" | "head_neck" => {
+            if o.rigid_spine {
+                JointType::Fixed
+            } else {
+                JointType::Spring6
+            }
+        }
+        j if j.starts_with("elbow") && o.revolute_elbows => JointType::Revolute { axis: Vector3::x() },
+        j if j.starts_with("knee") || j.starts_with("ankle") => JointType::Revolute { axis: Vector3::x() },
+        _ => three_dof(o),
+    }
+}
+
+/// A joint of three rotations, in the coordinates the options choose.
+fn three_dof(o: &HumanOptions) -> JointType<f64> {
+    match o.three_dof {
         ThreeDof::Quaternion => JointType::Spherical,
         ThreeDof::Euler => JointType::Euler { sequence: EulerSequence::XYZ },
+    }
+}
+
+/// Segment `s`'s mass, mass centre and inertia about it (its frame): de
+/// Leva's, or its uniform ellipsoid's.
+fn mass_properties(o: &HumanOptions, s: &Segment) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let com = s.local(&s.com);
+    let inertia_com = Matrix3::from_diagonal(&s.moments);
+    match o.inertia {
+        InertiaModel::DeLeva => (s.mass, com, inertia_com),
+        InertiaModel::Ellipsoids => {
+            let a = s.semi_axes;
+            let f = s.mass / 5.0;
+            let ic = Matrix3::from_diagonal(&Vector3::new(
+                f * (a.y * a.y + a.z * a.z),
+                f * (a.x * a.x + a.z * a.z),
+                f * (a.x * a.x + a.y * a.y),
+            ));
+            (s.mass, s.local(&s.shape_centre), ic)
+        }
+    }
+}
+
+/// `spec` with the range of motion of its joint `joint` of type `kind`
+/// (see [`super::limits`]), when it has one.
+fn with_limits(spec: BodySpec, joint: &str, kind: &JointType<f64>) -> BodySpec {
+    let side_left = joint.ends_with("_l");
+    let limited = match joint {
+        j if j.starts_with("hip") => Some(LimitedJoint::Hip),
+        j if j.starts_with("knee") => Some(LimitedJoint::Knee),
+        j if j.starts_with("ankle") => Some(LimitedJoint::Ankle),
+        j if j.starts_with("shoulder") => Some(LimitedJoint::Shoulder),
+        j if j.starts_with("elbow") => Some(LimitedJoint::Elbow),
+        j if j.starts_with("wrist") => Some(LimitedJoint::Wrist),
+        "head_neck" => Some(LimitedJoint::HeadNeck),
+        "upper_lower_torso" => Some(LimitedJoint::UpperLowerTorso),
+        _ => None,
     };
-    for s in segs {
-        let parent = by_name(&s.parent);
-        let (joint_placement, kind) = match parent {
-            None => (Transform::identity(), JointType::Free),
-            Some(p) => {
-                let rot = p.orientation.matrix().transpose() * s.orientation.matrix();
-                let placement = Transform::new(rot, p.local(&s.origin));
-                let kind = match s.joint.as_str() {
-                    "waist" => three_dof(),
-                    "upper_lower_torso" | "neck_upper_torso" | "head_neck" => {
-                        if o.rigid_spine {
-                            JointType::Fixed
-                        } else {
-                            JointType::Spring6
-                        }
-                    }
-                    j if j.starts_with("elbow") && o.revolute_elbows => JointType::Revolute { axis: Vector3::x() },
-                    j if j.starts_with("knee") || j.starts_with("ankle") => JointType::Revolute { axis: Vector3::x() },
-                    _ => three_dof(),
-                };
-                (placement, kind)
-            }
-        };
-        let com = s.local(&s.com);
-        let inertia_com = Matrix3::from_diagonal(&s.moments);
-        let (mass, com, inertia) = match o.inertia {
-            InertiaModel::DeLeva => (s.mass, com, inertia_com),
-            InertiaModel::Ellipsoids => {
-                let a = s.semi_axes;
-                let f = s.mass / 5.0;
-                let ic = Matrix3::from_diagonal(&Vector3::new(
-                    f * (a.y * a.y + a.z * a.z),
-                    f * (a.x * a.x + a.z * a.z),
-                    f * (a.x * a.x + a.y * a.y),
-                ));
-                (s.mass, s.local(&s.shape_centre), ic)
-            }
-        };
-        let mut spec = BodySpec::new(&s.name, &s.parent, &s.joint, kind.clone(), joint_placement, mass, com, inertia);
-        // limits
-        let side_left = s.joint.ends_with("_l");
-        let limited = match s.joint.as_str() {
-            j if j.starts_with("hip") => Some(LimitedJoint::Hip),
-            j if j.starts_with("knee") => Some(LimitedJoint::Knee),
-            j if j.starts_with("ankle") => Some(LimitedJoint::Ankle),
-            j if j.starts_with("shoulder") => Some(LimitedJoint::Shoulder),
-            j if j.starts_with("elbow") => Some(LimitedJoint::Elbow),
-            j if j.starts_with("wrist") => Some(LimitedJoint::Wrist),
-            "head_neck" => Some(LimitedJoint::HeadNeck),
-            "upper_lower_torso" => Some(LimitedJoint::UpperLowerTorso),
-            _ => None,
-        };
-        if let Some(lj) = limited {
-            let (lo, hi) = bounds(lj, side_left);
-            match &kind {
-                JointType::Revolute { .. } => spec = spec.with_limits(vec![lo[0]], vec![hi[0]]),
-                JointType::Euler { .. } => spec = spec.with_limits(lo.to_vec(), hi.to_vec()),
-                JointType::Spherical | JointType::Spring6 => {
-                    spec =
-                        spec.with_rotation_limits(RotationLimits { sequence: EulerSequence::XYZ, lower: lo, upper: hi })
-                }
-                _ => {}
-            }
+    let Some(lj) = limited else { return spec };
+    let (lo, hi) = bounds(lj, side_left);
+    match kind {
+        JointType::Revolute { .. } => spec.with_limits(vec![lo[0]], vec![hi[0]]),
+        JointType::Euler { .. } => spec.with_limits(lo.to_vec(), hi.to_vec()),
+        JointType::Spherical | JointType::Spring6 => {
+            spec.with_rotation_limits(RotationLimits { sequence: EulerSequence::XYZ, lower: lo, upper: hi })
         }
-        // soft tissue
-        let names_above: Option<&[&str]> = match s.joint.as_str() {
-            "waist" => Some(&above_waist),
-            "upper_lower_torso" => Some(&above_spine),
-            "neck_upper_torso" => Some(&["neck", "head"]),
-            "head_neck" => Some(&["head"]),
-            _ => None,
-        };
-        if let Some(names) = names_above
-            && !matches!(kind, JointType::Fixed)
-        {
-            let (stiffness, damping) = spring(&s.origin, names, matches!(kind, JointType::Spring6));
-            let mut rest = vec![0.0; kind.nq()];
-            kind.neutral(&mut rest);
-            spec = spec.with_damping(damping).with_spring(JointSpring { stiffness, rest });
-        }
-        b.add_body(spec);
-        b.add_shape(
-            &s.name,
-            Transform::from_translation(s.local(&s.shape_centre)),
-            Geometry::Ellipsoid { semi_axes: s.semi_axes },
-        );
+        _ => spec,
     }
-    for (name, body, p) in &lay.sites {
-        if let Some(s) = by_name(body) {
-            b.add_site(name, body, Transform::from_translation(s.local(p)));
-        }
+}
+
+/// The segments a spine or neck joint carries (for its soft tissue), for
+/// the joints that have soft tissue.
+fn carried(joint: &str) -> Option<Vec<&'static str>> {
+    let above_waist = || {
+        ["lower_torso", "upper_torso", "neck", "head"]
+            .into_iter()
+            .chain(HUMAN_BODIES.iter().copied().filter(|n| n.contains("arm") || n.starts_with("hand")))
+    };
+    match joint {
+        "waist" => Some(above_waist().collect()),
+        "upper_lower_torso" => Some(above_waist().filter(|&n| n != "lower_torso").collect()),
+        "neck_upper_torso" => Some(vec!["neck", "head"]),
+        "head_neck" => Some(vec!["head"]),
+        _ => None,
     }
-    // with the spine locked, the upper torso, neck and head are welded to
-    // the lower torso (they remain as frames)
+}
+
+/// `spec` with the soft tissue of segment `s`'s joint (of type `kind`),
+/// when it has some and moves: springs about its neutral position and
+/// dampers.
+fn with_soft_tissue(
+    spec: BodySpec,
+    o: &HumanOptions,
+    segs: &[Segment],
+    s: &Segment,
+    kind: &JointType<f64>,
+) -> BodySpec {
+    let Some(names) = carried(&s.joint) else { return spec };
+    if matches!(kind, JointType::Fixed) {
+        return spec;
+    }
+    let (stiffness, damping) = soft_tissue(o, segs, &s.origin, &names, matches!(kind, JointType::Spring6));
+    let mut rest = vec![0.0; kind.nq()];
+    kind.neutral(&mut rest);
+    spec.with_damping(damping).with_spring(JointSpring { stiffness, rest })
+}
+
+/// The stiffness and damping of the soft tissue of a joint at
+/// `joint_origin` carrying the segments `names` (see the module notes):
+/// rotational, and translational too with `translation`.
+fn soft_tissue(
+    o: &HumanOptions,
+    segs: &[Segment],
+    joint_origin: &Vector3<f64>,
+    names: &[&str],
+    translation: bool,
+) -> (Vec<f64>, Vec<f64>) {
+    let (m, c, i) = subtree(segs, names, joint_origin);
+    let h = (c.z - joint_origin.z).max(0.01);
+    let k_rot = o.tissue_stiffness * TOPPLING_MARGIN * m * G * h;
+    let c_rot = 2.0 * DAMPING_RATIO * (k_rot * i).sqrt();
+    let k_t = o.tissue_stiffness * m * G / SPRING_COMPRESSION;
+    let c_t = 2.0 * DAMPING_RATIO * (k_t * m).sqrt();
+    if translation {
+        ([k_rot, k_rot, k_rot, k_t, k_t, k_t].to_vec(), [c_rot, c_rot, c_rot, c_t, c_t, c_t].to_vec())
+    } else {
+        (vec![k_rot; 3], vec![c_rot; 3])
+    }
+}
+
+/// The chains: trunk (to the lower torso with the spine locked: the upper
+/// torso, neck and head are then welded to it and remain as frames), legs
+/// and arms.
+fn chains(o: &HumanOptions) -> Vec<ChainSpec> {
     let trunk: Vec<String> = if o.rigid_spine {
         vec!["pelvis".into(), "lower_torso".into()]
     } else {
@@ -701,20 +880,24 @@ pub fn human(o: &HumanOptions) -> Result<Model, HumanError> {
         name: name.into(),
         bodies: bodies.iter().map(|s| s.to_string()).collect(),
     };
-    b.chains(vec![
+    vec![
         ChainSpec { name: "trunk".into(), bodies: trunk },
         chain("leg_r", &["thigh_r", "calf_r", "foot_r"]),
         chain("leg_l", &["thigh_l", "calf_l", "foot_l"]),
         chain("arm_r", &["upper_arm_r", "forearm_r", "hand_r"]),
         chain("arm_l", &["upper_arm_l", "forearm_l", "hand_l"]),
-    ]);
-    // the standing pose: pelvis at its height, facing the world's +x
+    ]
+}
+
+/// Adds the standing pose: pelvis at its height `pelvis_height`, facing
+/// the world's +x. Builds a probe model for it and checks its mass matrix
+/// (the final build adds only the pose).
+fn add_standing_pose(b: &mut ModelBuilder, pelvis_height: f64) -> Result<(), HumanError> {
     let probe = b.build()?;
-    // the final build below adds only the pose
     crate::algorithms::check_mass_matrix(&probe)?;
     let mut q = probe.neutral();
     let half = std::f64::consts::FRAC_1_SQRT_2;
-    q.as_mut_slice()[..7].copy_from_slice(&[0.0, 0.0, lay.pelvis_height, half, 0.0, 0.0, half]);
+    q.as_mut_slice()[..7].copy_from_slice(&[0.0, 0.0, pelvis_height, half, 0.0, 0.0, half]);
     b.add_pose("standing", q.as_slice().to_vec());
-    Ok(b.build()?)
+    Ok(())
 }

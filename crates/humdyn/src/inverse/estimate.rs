@@ -35,6 +35,7 @@
 
 use super::loads::{LoadSample, LoadSource, Loads};
 use super::{CoordinateMap, Differentiated, InverseError};
+use crate::Data;
 use crate::algorithms::{forward_kinematics_vel, rnea};
 use crate::model::Model;
 use crate::spatial::Transform;
@@ -117,60 +118,109 @@ pub fn estimate(
     map: &dyn CoordinateMap,
     settings: &EstimateSettings,
 ) -> Result<(Loads, Contacts), InverseError> {
+    let frames = motion.times.len();
+    let up = -model.gravity().normalize();
+    let weight = model.total_mass() * model.gravity().norm();
+    let kin = kinematics(model, motion, map, &settings.feet, &up)?;
+    let ground =
+        settings.ground_height.unwrap_or_else(|| kin.heights.iter().flatten().cloned().fold(f64::INFINITY, f64::min));
+    let nf = settings.feet.len();
+    let belt = ground_velocity(&kin, nf, &up, settings.ground_velocity);
+    let speeds: Vec<Vec<f64>> =
+        kin.velocities.iter().map(|per| per.iter().map(|vs| slowest(vs, &belt)).collect()).collect();
+    check_timeline(settings.contacts.as_ref(), frames, nf)?;
+    let contacts: Contacts =
+        settings.contacts.clone().unwrap_or_else(|| detect_contacts(settings, &kin, &speeds, ground, &up, weight));
+    let share = shares(&contacts, &motion.times, nf);
+    let per_frame =
+        (0..frames).map(|fr| frame_loads(kin.wrench[fr], &share[fr], &kin.soles[fr], &up, ground)).collect();
+    Ok((estimated_loads(settings, per_frame), contacts))
+}
+
+/// What the motion gives at every frame.
+struct Kinematics {
+    /// The total ground wrench it needs: the force, and the moment about
+    /// the world origin.
+    wrench: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Per foot, the height of its lowest sole point along the vertical.
+    heights: Vec<Vec<f64>>,
+    /// Per foot, its sole points' velocities.
+    velocities: Vec<Vec<Vec<Vector3<f64>>>>,
+    /// Per foot, its sole points' positions.
+    soles: Vec<Vec<Vec<Vector3<f64>>>>,
+}
+
+/// The ground wrench the motion needs (the root residual of inverse
+/// dynamics without external loads, its moment about the world origin)
+/// and the feet's sole points, at every frame.
+fn kinematics(
+    model: &Model,
+    motion: &Differentiated,
+    map: &dyn CoordinateMap,
+    feet: &[Foot],
+    up: &Vector3<f64>,
+) -> Result<Kinematics, InverseError> {
     let (nq, nv) = (model.nq(), model.nv());
     let mut data = model.data();
     let (mut q, mut v, mut a) = (vec![0.0; nq], vec![0.0; nv], vec![0.0; nv]);
     let ncols = motion.q.len();
-    let frames = motion.times.len();
-    let up = -model.gravity().normalize();
-    let weight = model.total_mass() * model.gravity().norm();
     let (mut qm, mut qdm, mut qddm) = (vec![0.0; ncols], vec![0.0; ncols], vec![0.0; ncols]);
-    let mut wrench = vec![];
-    let mut heights = vec![];
-    let mut speeds = vec![];
-    let mut soles = vec![];
-    for fr in 0..frames {
+    let mut out = Kinematics { wrench: vec![], heights: vec![], velocities: vec![], soles: vec![] };
+    for fr in 0..motion.times.len() {
         motion.frame(fr, &mut qm, &mut qdm, &mut qddm);
         map.map(&qm, &qdm, &qddm, &mut q, &mut v, &mut a);
         rnea(model, &mut data, &q, &v, &a)?;
         let w = crate::algorithms::root_residual_wrench(model, &data).unwrap_or_else(crate::spatial::Force::zero);
         let c = data.placement(1).trans;
-        wrench.push((w.lin, w.ang + c.cross(&w.lin)));
+        out.wrench.push((w.lin, w.ang + c.cross(&w.lin)));
         forward_kinematics_vel(model, &mut data, &q, &v)?;
         let (mut h, mut s, mut pts) = (vec![], vec![], vec![]);
-        for f in &settings.feet {
-            let mut lo = f64::INFINITY;
-            let (mut p, mut vel) = (vec![], vec![]);
-            for &k in &f.sole {
-                let fr_ = &model.frames()[k];
-                let x: Transform<f64> = data.placement(fr_.body) * &fr_.placement;
-                lo = lo.min(x.trans.dot(&up));
-                vel.push(data.velocity(fr_.body).linear_at(&x.trans));
-                p.push(x.trans);
-            }
+        for f in feet {
+            let (lo, vel, p) = sole_points(model, &data, f, up);
             h.push(lo);
             s.push(vel);
             pts.push(p);
         }
-        heights.push(h);
-        speeds.push(s);
-        soles.push(pts);
+        out.heights.push(h);
+        out.velocities.push(s);
+        out.soles.push(pts);
     }
-    let ground =
-        settings.ground_height.unwrap_or_else(|| heights.iter().flatten().cloned().fold(f64::INFINITY, f64::min));
-    let nf = settings.feet.len();
-    // the ground's own velocity: zero overground, the belt's on a treadmill;
-    // the median of the lower foot's slowest sole point's velocity
-    let slowest =
-        |vs: &[Vector3<f64>], about: &Vector3<f64>| vs.iter().map(|v| (v - about).norm()).fold(f64::INFINITY, f64::min);
-    let mut lower: Vec<Vector3<f64>> = (0..frames)
+    Ok(out)
+}
+
+/// The height of foot `f`'s lowest sole point along `up`, its sole points'
+/// velocities and positions, from the kinematics in `data`.
+fn sole_points(model: &Model, data: &Data, f: &Foot, up: &Vector3<f64>) -> (f64, Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+    let mut lo = f64::INFINITY;
+    let (mut p, mut vel) = (vec![], vec![]);
+    for &k in &f.sole {
+        let fr_ = &model.frames()[k];
+        let x: Transform<f64> = data.placement(fr_.body) * &fr_.placement;
+        lo = lo.min(x.trans.dot(up));
+        vel.push(data.velocity(fr_.body).linear_at(&x.trans));
+        p.push(x.trans);
+    }
+    (lo, vel, p)
+}
+
+/// The speed of the slowest of the points moving at `vs` relative to the
+/// ground moving at `about`.
+fn slowest(vs: &[Vector3<f64>], about: &Vector3<f64>) -> f64 {
+    vs.iter().map(|v| (v - about).norm()).fold(f64::INFINITY, f64::min)
+}
+
+/// The ground's own velocity (zero overground, the belt's on a treadmill):
+/// the one `given`, else the median of the lower foot's slowest sole
+/// point's velocity, made horizontal.
+fn ground_velocity(kin: &Kinematics, nf: usize, up: &Vector3<f64>, given: Option<Vector3<f64>>) -> Vector3<f64> {
+    let mut lower: Vec<Vector3<f64>> = (0..kin.heights.len())
         .map(|fr| {
-            let k = (0..nf).min_by(|&a, &b| heights[fr][a].total_cmp(&heights[fr][b])).unwrap_or(0);
-            let vs = &speeds[fr][k];
+            let k = (0..nf).min_by(|&a, &b| kin.heights[fr][a].total_cmp(&kin.heights[fr][b])).unwrap_or(0);
+            let vs = &kin.velocities[fr][k];
             *vs.iter().min_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or(&Vector3::zeros())
         })
         .collect();
-    let belt = match settings.ground_velocity {
+    match given {
         Some(v) => v,
         None => {
             let mut med = Vector3::zeros();
@@ -178,11 +228,15 @@ pub fn estimate(
                 lower.sort_by(|a, b| a[c].total_cmp(&b[c]));
                 med[c] = lower.get(lower.len() / 2).map_or(0.0, |v| v[c]);
             }
-            med - up * med.dot(&up)
+            med - up * med.dot(up)
         }
-    };
-    let speeds: Vec<Vec<f64>> = speeds.iter().map(|per| per.iter().map(|vs| slowest(vs, &belt)).collect()).collect();
-    if let Some(c) = &settings.contacts
+    }
+}
+
+/// Refuses a given contact timeline that is not one row of `nf` feet per
+/// frame.
+fn check_timeline(contacts: Option<&Contacts>, frames: usize, nf: usize) -> Result<(), InverseError> {
+    if let Some(c) = contacts
         && (c.len() != frames || c.iter().any(|row| row.len() != nf))
     {
         return Err(InverseError::Motion(format!(
@@ -191,21 +245,39 @@ pub fn estimate(
             c.first().map_or(0, Vec::len)
         )));
     }
-    let contacts: Contacts = settings.contacts.clone().unwrap_or_else(|| {
-        (0..frames)
-            .map(|fr| {
-                let pushing = wrench[fr].0.dot(&up) > 0.05 * weight;
-                (0..nf)
-                    .map(|k| {
-                        pushing
-                            && heights[fr][k] - ground < settings.height_threshold
-                            && speeds[fr][k] < settings.speed_threshold
-                    })
-                    .collect()
-            })
-            .collect()
-    });
-    // shares
+    Ok(())
+}
+
+/// The contact timeline detected: a foot is in contact when the ground
+/// pushes, its lowest sole point is near the ground and its slowest moves
+/// slowly relative to the ground (`speeds`).
+fn detect_contacts(
+    settings: &EstimateSettings,
+    kin: &Kinematics,
+    speeds: &[Vec<f64>],
+    ground: f64,
+    up: &Vector3<f64>,
+    weight: f64,
+) -> Contacts {
+    (0..kin.heights.len())
+        .map(|fr| {
+            let pushing = kin.wrench[fr].0.dot(up) > 0.05 * weight;
+            (0..settings.feet.len())
+                .map(|k| {
+                    pushing
+                        && kin.heights[fr][k] - ground < settings.height_threshold
+                        && speeds[fr][k] < settings.speed_threshold
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Each foot's share of the wrench per frame: the whole of it in single
+/// support, the smooth step's over a double support
+/// ([`double_support_shares`]).
+fn shares(contacts: &Contacts, times: &[f64], nf: usize) -> Vec<Vec<f64>> {
+    let frames = times.len();
     let mut share = vec![vec![0.0; nf]; frames];
     let mut fr = 0;
     while fr < frames {
@@ -222,74 +294,100 @@ pub fn estimate(
         while end < frames && contacts[end].iter().filter(|&&c| c).count() >= 2 {
             end += 1;
         }
-        // the leading foot: not in contact just before the interval
-        let leading = (fr > 0).then(|| (0..nf).find(|&k| contacts[fr][k] && !contacts[fr - 1][k])).flatten();
-        let closed = fr > 0 && end < frames;
-        for (j, row) in share[fr..end].iter_mut().enumerate() {
-            let in_contact: Vec<usize> = (0..nf).filter(|&k| contacts[fr + j][k]).collect();
-            match (leading, closed, in_contact.len()) {
-                (Some(l), true, 2) => {
-                    let tau =
-                        (motion.times[fr + j] - motion.times[fr - 1]) / (motion.times[end] - motion.times[fr - 1]);
-                    let s = tau * tau * (3.0 - 2.0 * tau);
-                    for &k in &in_contact {
-                        row[k] = if k == l { s } else { 1.0 - s };
-                    }
-                }
-                _ => {
-                    for &k in &in_contact {
-                        row[k] = 1.0 / in_contact.len() as f64;
-                    }
-                }
-            }
-        }
+        double_support_shares(contacts, times, nf, fr, end, &mut share[fr..end]);
         fr = end;
     }
-    // centres of pressure and free moments
-    let mut per_frame = vec![];
-    for fr in 0..frames {
-        let (f, m) = wrench[fr];
-        let fz = f.dot(&up);
-        let mut samples = vec![];
-        // the total centre of pressure on the ground plane: p = p0 + x with
-        // x ⊥ up, (p × F + T up) = M
-        let p0 = up * ground;
-        let total_cop = if fz.abs() > 1e-9 {
-            let mm = m - p0.cross(&f);
-            // x × F = mm − T up; take the part perpendicular to up:
-            // x = (up × mm_perp) / fz solves it for horizontal x
-            let x = up.cross(&mm) / fz;
-            let x = x - up * x.dot(&up);
-            p0 + x
-        } else {
-            p0
-        };
-        let loaded: Vec<usize> = (0..nf).filter(|&k| share[fr][k] > 0.0).collect();
-        let mut points: Vec<Vector3<f64>> =
-            (0..nf).map(|k| nearest_on_sole(&soles[fr][k], &total_cop, &up, ground)).collect();
-        if loaded.len() > 1 {
-            // shift the feet's centres by what their weighted mean misses of
-            // the total one: the horizontal moment then balances exactly
-            let mean: Vector3<f64> = loaded.iter().map(|&k| points[k] * share[fr][k]).sum();
-            let miss = total_cop - mean;
-            for &k in &loaded {
-                points[k] += miss;
+    share
+}
+
+/// The shares over the double-support interval `[fr, end)` into `rows`:
+/// the foot that touched down last rises along the smooth step from the
+/// frame before the interval to the frame after it; an interval at the
+/// trial's start or end (or of more than two feet) is split evenly.
+fn double_support_shares(contacts: &Contacts, times: &[f64], nf: usize, fr: usize, end: usize, rows: &mut [Vec<f64>]) {
+    let frames = times.len();
+    // the leading foot: not in contact just before the interval
+    let leading = (fr > 0).then(|| (0..nf).find(|&k| contacts[fr][k] && !contacts[fr - 1][k])).flatten();
+    let closed = fr > 0 && end < frames;
+    for (j, row) in rows.iter_mut().enumerate() {
+        let in_contact: Vec<usize> = (0..nf).filter(|&k| contacts[fr + j][k]).collect();
+        match (leading, closed, in_contact.len()) {
+            (Some(l), true, 2) => {
+                let tau = (times[fr + j] - times[fr - 1]) / (times[end] - times[fr - 1]);
+                let s = tau * tau * (3.0 - 2.0 * tau);
+                for &k in &in_contact {
+                    row[k] = if k == l { s } else { 1.0 - s };
+                }
+            }
+            _ => {
+                for &k in &in_contact {
+                    row[k] = 1.0 / in_contact.len() as f64;
+                }
             }
         }
-        // the vertical moment the centres leave is shared as free moments
-        let unexplained =
-            (m - loaded.iter().map(|&k| points[k].cross(&f) * share[fr][k]).sum::<Vector3<f64>>()).dot(&up);
-        for k in 0..nf {
-            let w = share[fr][k];
-            if w == 0.0 {
-                samples.push(LoadSample { force: Vector3::zeros(), point: total_cop, torque: Vector3::zeros() });
-                continue;
-            }
-            samples.push(LoadSample { force: f * w, point: points[k], torque: up * (unexplained * w) });
-        }
-        per_frame.push(samples);
     }
-    let loads = Loads {
+}
+
+/// The total centre of pressure on the ground plane of the wrench
+/// (force `f`, moment `m` about the origin): `p = p0 + x` with `x ⊥ up`,
+/// `p × F + T up = M`; the ground's point below the origin when the
+/// wrench does not push.
+fn total_centre_of_pressure(f: &Vector3<f64>, m: &Vector3<f64>, up: &Vector3<f64>, ground: f64) -> Vector3<f64> {
+    let fz = f.dot(up);
+    let p0 = up * ground;
+    if fz.abs() > 1e-9 {
+        let mm = m - p0.cross(f);
+        // x × F = mm − T up; take the part perpendicular to up:
+        // x = (up × mm_perp) / fz solves it for horizontal x
+        let x = up.cross(&mm) / fz;
+        let x = x - up * x.dot(up);
+        p0 + x
+    } else {
+        p0
+    }
+}
+
+/// One frame's loads, per foot: its share of the force, its centre of
+/// pressure (on its heel–toe line near the total one, the loaded feet's
+/// shifted together so that the horizontal moment balances) and its share
+/// of the vertical moment left as a free moment.
+fn frame_loads(
+    (f, m): (Vector3<f64>, Vector3<f64>),
+    share: &[f64],
+    soles: &[Vec<Vector3<f64>>],
+    up: &Vector3<f64>,
+    ground: f64,
+) -> Vec<LoadSample> {
+    let nf = share.len();
+    let mut samples = vec![];
+    let total_cop = total_centre_of_pressure(&f, &m, up, ground);
+    let loaded: Vec<usize> = (0..nf).filter(|&k| share[k] > 0.0).collect();
+    let mut points: Vec<Vector3<f64>> = (0..nf).map(|k| nearest_on_sole(&soles[k], &total_cop, up, ground)).collect();
+    if loaded.len() > 1 {
+        // shift the feet's centres by what their weighted mean misses of
+        // the total one: the horizontal moment then balances exactly
+        let mean: Vector3<f64> = loaded.iter().map(|&k| points[k] * share[k]).sum();
+        let miss = total_cop - mean;
+        for &k in &loaded {
+            points[k] += miss;
+        }
+    }
+    // the vertical moment the centres leave is shared as free moments
+    let unexplained = (m - loaded.iter().map(|&k| points[k].cross(&f) * share[k]).sum::<Vector3<f64>>()).dot(up);
+    for k in 0..nf {
+        let w = share[k];
+        if w == 0.0 {
+            samples.push(LoadSample { force: Vector3::zeros(), point: total_cop, torque: Vector3::zeros() });
+            continue;
+        }
+        samples.push(LoadSample { force: f * w, point: points[k], torque: up * (unexplained * w) });
+    }
+    samples
+}
+
+/// The estimated loads, sampled at every frame (`per_frame`, per foot).
+fn estimated_loads(settings: &EstimateSettings, per_frame: Vec<Vec<LoadSample>>) -> Loads {
+    Loads {
         names: settings.feet.iter().map(|f| f.name.clone()).collect(),
         bodies: settings.feet.iter().map(|f| f.body).collect(),
         source: LoadSource::Sampled(per_frame),
@@ -298,8 +396,7 @@ pub fn estimate(
             "estimated from the motion (no force plates): contact below {} m and {} m/s, smooth-step double-support shares",
             settings.height_threshold, settings.speed_threshold
         ),
-    };
-    Ok((loads, contacts))
+    }
 }
 
 /// The point of the foot's heel–toe line (projected on the ground) nearest

@@ -28,6 +28,7 @@
 //! the stance leg's hip joint") is recorded with each frame.
 
 use super::MotionError;
+use crate::Data;
 use crate::algorithms::forward_kinematics;
 use crate::model::Model;
 use nalgebra::Vector3;
@@ -75,22 +76,8 @@ pub fn plant(
     support: impl Fn(f64) -> Option<usize>,
     double_support: f64,
 ) -> Result<Planted, MotionError> {
-    let missing = |what: String| MotionError::OutOfRange {
-        argument: "model",
-        value: f64::NAN,
-        expected: format!("a humdyn human body ({what} missing)"),
-    };
-    let standing = model.pose("standing").ok_or_else(|| missing("the standing pose".into()))?.to_vec();
-    let root = model.joint_index("root").ok_or_else(|| missing("the root joint".into()))?;
-    let iq = model.idx_q(root);
-    let mut soles = [vec![], vec![]];
-    let mut hips = [0; 2];
-    for (k, s) in ["r", "l"].iter().enumerate() {
-        for p in ["heel", "met1", "met5", "toe"] {
-            soles[k].push(model.frame_index(&format!("{p}_{s}")).ok_or_else(|| missing(format!("site {p}_{s}")))?);
-        }
-        hips[k] = model.body_index(&format!("thigh_{s}")).ok_or_else(|| missing(format!("body thigh_{s}")))?;
-    }
+    let sites = Sites::find(model)?;
+    let (standing, iq) = (&sites.standing, sites.iq);
     let mut data = model.data();
     let mut out = Planted {
         times: times.to_vec(),
@@ -100,12 +87,8 @@ pub fn plant(
         support_lift: vec![],
         double_support: vec![],
     };
-    // the supporting foot's anchored contact: (foot, sole site) and its
-    // world position; the one before it while the double support lasts,
-    // with the time the new one took over
-    let mut anchor: Option<((usize, usize), Vector3<f64>)> = None;
-    let mut previous: Option<((usize, usize), Vector3<f64>, f64)> = None;
-    let mut root_xy = Vector3::new(standing[iq], standing[iq + 1], 0.0);
+    let mut anchors =
+        Anchors { current: None, previous: None, root_xy: Vector3::new(standing[iq], standing[iq + 1], 0.0) };
     for &t in times {
         let mut q = standing.clone();
         joints(t, &mut q)?;
@@ -114,68 +97,11 @@ pub fn plant(
         q[iq] = 0.0;
         q[iq + 1] = 0.0;
         forward_kinematics(model, &mut data, &q).map_err(|_| missing("a valid configuration".into()))?;
-        let point = |f: usize| {
-            let fr = &model.frames()[f];
-            (data.placement(fr.body) * &fr.placement).trans
-        };
-        let mut lowest = [(0usize, f64::INFINITY); 2];
-        for k in 0..2 {
-            for (j, &f) in soles[k].iter().enumerate() {
-                let z = point(f).z;
-                if z < lowest[k].1 {
-                    lowest[k] = (j, z);
-                }
-            }
-        }
+        let feet = Feet { model, data: &data, sites: &sites };
+        let lowest = feet.lowest();
         let foot = support(t).filter(|&f| f < 2).unwrap_or(if lowest[0].1 <= lowest[1].1 { 0 } else { 1 });
-        let site = lowest[foot].0;
-        let rel = point(soles[foot][site]);
-        match anchor {
-            Some((key, a)) if key == (foot, site) => {
-                root_xy = Vector3::new(a.x - rel.x, a.y - rel.y, 0.0);
-            }
-            Some((key, a)) if key.0 != foot => {
-                // the other foot takes over: the old contact stays while the
-                // double support lasts
-                previous = Some((key, a, t));
-                anchor = Some(((foot, site), Vector3::new(root_xy.x + rel.x, root_xy.y + rel.y, 0.0)));
-            }
-            None => {
-                // the first frame: the other foot is on the ground too, as
-                // if it had just handed over the support
-                anchor = Some(((foot, site), Vector3::new(root_xy.x + rel.x, root_xy.y + rel.y, 0.0)));
-                let other = 1 - foot;
-                let r = point(soles[other][lowest[other].0]);
-                previous = Some(((other, lowest[other].0), Vector3::new(root_xy.x + r.x, root_xy.y + r.y, 0.0), t));
-            }
-            _ => {
-                // a new contact point: anchored where it is now
-                anchor = Some(((foot, site), Vector3::new(root_xy.x + rel.x, root_xy.y + rel.y, 0.0)));
-            }
-        }
-        // vertically, the lowest sole point of both feet on the ground (a
-        // continuous height, no foot below it)
-        let mut root = Vector3::new(root_xy.x, root_xy.y, ground - lowest[0].1.min(lowest[1].1));
-        // during the double support the root moves from where the old
-        // contact holds it to where the new one does, along a smooth step
-        let mut both = false;
-        // the supporting leg's hip: the new one's, passing from the old
-        // one's over the double support
-        let mut hip_rel = data.placement(hips[foot]).trans.z;
-        let z = root.z;
-        if let Some(((old_foot, old_site), a, t0)) = previous {
-            let tau = if double_support > 0.0 { (t - t0) / double_support } else { 1.0 };
-            if tau < 1.0 {
-                let r_old = point(soles[old_foot][old_site]);
-                let old = Vector3::new(a.x - r_old.x, a.y - r_old.y, z);
-                let s = tau * tau * (3.0 - 2.0 * tau);
-                root = old * (1.0 - s) + root * s;
-                hip_rel = data.placement(hips[old_foot]).trans.z * (1.0 - s) + hip_rel * s;
-                both = true;
-            } else {
-                previous = None;
-            }
-        }
+        anchors.follow(&feet, foot, &lowest, t);
+        let (root, hip_rel, both) = anchors.root(&feet, foot, &lowest, t, ground, double_support);
         let dz = root.z;
         q[iq] = root.x;
         q[iq + 1] = root.y;
@@ -188,4 +114,165 @@ pub fn plant(
         out.double_support.push(both);
     }
     Ok(out)
+}
+
+/// The refusal of a model that is not a humdyn human body (`what` it
+/// lacks).
+fn missing(what: String) -> MotionError {
+    MotionError::OutOfRange {
+        argument: "model",
+        value: f64::NAN,
+        expected: format!("a humdyn human body ({what} missing)"),
+    }
+}
+
+/// What of the human model the placing reads.
+struct Sites {
+    /// The standing pose.
+    standing: Vec<f64>,
+    /// The root's first coordinate.
+    iq: usize,
+    /// Each foot's sole sites (right, left; heel, metatarsals, toe), frame
+    /// indices.
+    soles: [Vec<usize>; 2],
+    /// Each leg's thigh body (right, left), whose origin is the hip joint
+    /// centre.
+    hips: [usize; 2],
+}
+
+impl Sites {
+    /// The standing pose, root, sole sites and thighs of `model`.
+    fn find(model: &Model) -> Result<Self, MotionError> {
+        let standing = model.pose("standing").ok_or_else(|| missing("the standing pose".into()))?.to_vec();
+        let root = model.joint_index("root").ok_or_else(|| missing("the root joint".into()))?;
+        let iq = model.idx_q(root);
+        let mut soles = [vec![], vec![]];
+        let mut hips = [0; 2];
+        for (k, s) in ["r", "l"].iter().enumerate() {
+            for p in ["heel", "met1", "met5", "toe"] {
+                soles[k].push(model.frame_index(&format!("{p}_{s}")).ok_or_else(|| missing(format!("site {p}_{s}")))?);
+            }
+            hips[k] = model.body_index(&format!("thigh_{s}")).ok_or_else(|| missing(format!("body thigh_{s}")))?;
+        }
+        Ok(Sites { standing, iq, soles, hips })
+    }
+}
+
+/// The feet of one frame, relative to the root's standing position (the
+/// kinematics in `data`).
+struct Feet<'a> {
+    model: &'a Model,
+    data: &'a Data,
+    sites: &'a Sites,
+}
+
+impl Feet<'_> {
+    /// The world position of sole site `site` of foot `foot`.
+    fn sole(&self, foot: usize, site: usize) -> Vector3<f64> {
+        let fr = &self.model.frames()[self.sites.soles[foot][site]];
+        (self.data.placement(fr.body) * &fr.placement).trans
+    }
+
+    /// The height of foot `foot`'s hip joint centre.
+    fn hip(&self, foot: usize) -> f64 {
+        self.data.placement(self.sites.hips[foot]).trans.z
+    }
+
+    /// Each foot's lowest sole site and its height.
+    fn lowest(&self) -> [(usize, f64); 2] {
+        let mut lowest = [(0usize, f64::INFINITY); 2];
+        for (k, low) in lowest.iter_mut().enumerate() {
+            for j in 0..self.sites.soles[k].len() {
+                let z = self.sole(k, j).z;
+                if z < low.1 {
+                    *low = (j, z);
+                }
+            }
+        }
+        lowest
+    }
+}
+
+/// The supporting foot's anchored contact as the frames go by.
+struct Anchors {
+    /// The contact: (foot, sole site) and its world position.
+    current: Option<((usize, usize), Vector3<f64>)>,
+    /// The one before it while the double support lasts, with the time the
+    /// new one took over.
+    previous: Option<((usize, usize), Vector3<f64>, f64)>,
+    /// The root's horizontal position.
+    root_xy: Vector3<f64>,
+}
+
+impl Anchors {
+    /// Follows the contact of supporting foot `foot` at its lowest sole
+    /// site at time `t`: the same contact holds the root where it is
+    /// anchored; a new one is anchored where it is now (the old one kept
+    /// for the double support when the other foot takes over).
+    fn follow(&mut self, feet: &Feet, foot: usize, lowest: &[(usize, f64); 2], t: f64) {
+        let site = lowest[foot].0;
+        let rel = feet.sole(foot, site);
+        let root_xy = self.root_xy;
+        let here = Vector3::new(root_xy.x + rel.x, root_xy.y + rel.y, 0.0);
+        match self.current {
+            Some((key, a)) if key == (foot, site) => {
+                self.root_xy = Vector3::new(a.x - rel.x, a.y - rel.y, 0.0);
+            }
+            Some((key, a)) if key.0 != foot => {
+                // the other foot takes over: the old contact stays while the
+                // double support lasts
+                self.previous = Some((key, a, t));
+                self.current = Some(((foot, site), here));
+            }
+            None => {
+                // the first frame: the other foot is on the ground too, as
+                // if it had just handed over the support
+                self.current = Some(((foot, site), here));
+                let other = 1 - foot;
+                let r = feet.sole(other, lowest[other].0);
+                self.previous =
+                    Some(((other, lowest[other].0), Vector3::new(root_xy.x + r.x, root_xy.y + r.y, 0.0), t));
+            }
+            _ => {
+                // a new contact point: anchored where it is now
+                self.current = Some(((foot, site), here));
+            }
+        }
+    }
+
+    /// The root's position at time `t`, the supporting hip's height above
+    /// it, and whether both feet are on the ground: vertically, the lowest
+    /// sole point of both feet on the ground (a continuous height, no foot
+    /// below it); horizontally where the contact holds it, or during the
+    /// double support (`double_support` s) moving from where the old
+    /// contact holds it to where the new one does along a smooth step,
+    /// the hip passing from the old leg's to the new one's.
+    fn root(
+        &mut self,
+        feet: &Feet,
+        foot: usize,
+        lowest: &[(usize, f64); 2],
+        t: f64,
+        ground: f64,
+        double_support: f64,
+    ) -> (Vector3<f64>, f64, bool) {
+        let mut root = Vector3::new(self.root_xy.x, self.root_xy.y, ground - lowest[0].1.min(lowest[1].1));
+        let mut both = false;
+        let mut hip_rel = feet.hip(foot);
+        let z = root.z;
+        if let Some(((old_foot, old_site), a, t0)) = self.previous {
+            let tau = if double_support > 0.0 { (t - t0) / double_support } else { 1.0 };
+            if tau < 1.0 {
+                let r_old = feet.sole(old_foot, old_site);
+                let old = Vector3::new(a.x - r_old.x, a.y - r_old.y, z);
+                let s = tau * tau * (3.0 - 2.0 * tau);
+                root = old * (1.0 - s) + root * s;
+                hip_rel = feet.hip(old_foot) * (1.0 - s) + hip_rel * s;
+                both = true;
+            } else {
+                self.previous = None;
+            }
+        }
+        (root, hip_rel, both)
+    }
 }

@@ -399,8 +399,37 @@ fn best_rotation(from: &[Vector3<f64>], to: &[Vector3<f64>]) -> Matrix3<f64> {
 /// [`crate::human::human`], or any model whose joints the map names).
 pub fn retarget(bvh: &SkeletalMotion, model: &Model, options: &RetargetOptions) -> Result<Retargeted, RetargetError> {
     let c = basis(&options.up, &options.forward)?;
+    check_motion(bvh)?;
+    let Mapping { bvh_of, driver } = joint_map(bvh, model, &options.map)?;
+    let standing = standing(model);
+    let rest = rest_pose(bvh, options.rest)?;
+    let scale = root_scale(options.scale, model, &bvh_of, &standing.world, &rest)?;
     let nb = model.nbodies();
-    let parents = model.parents();
+    let align = if options.align_bones {
+        bone_alignment(bvh, model, &c, &bvh_of, &standing.world, &rest)
+    } else {
+        vec![Matrix3::identity(); nb]
+    };
+    // the constant factors Aᵀ M of the world rotations
+    let target: Vec<Matrix3<f64>> = (0..nb).map(|b| align[b].transpose() * standing.world[b].rot).collect();
+    let frames = Frames {
+        bvh,
+        model,
+        c,
+        bvh_of: &bvh_of,
+        standing: &standing,
+        rest: &rest,
+        target: &target,
+        root_position: options.root_position,
+        scale,
+    };
+    let q_all = frames.configurations()?;
+    Ok(retargeted(bvh, model, &bvh_of, &driver, q_all, scale, c))
+}
+
+/// Refuses a hand-built motion whose rows do not fit its channels or
+/// whose joints come before their parents.
+fn check_motion(bvh: &SkeletalMotion) -> Result<(), RetargetError> {
     let nch = bvh.channel_count();
     for (f, row) in bvh.frames.iter().enumerate() {
         if row.len() != nch {
@@ -412,12 +441,24 @@ pub fn retarget(bvh: &SkeletalMotion, model: &Model, options: &RetargetOptions) 
             return Err(RetargetError::Hierarchy(format!("BVH joint \"{}\" comes before its parent", j.name)));
         }
     }
+    Ok(())
+}
 
-    // the map: model body → BVH joint
+/// Which BVH joint drives which model body.
+struct Mapping {
+    /// Per model body, the BVH joint that drives it.
+    bvh_of: Vec<Option<usize>>,
+    /// Per BVH joint, the model body it drives.
+    driver: Vec<Option<usize>>,
+}
+
+/// The map of `map`'s entries, matched in order (a body taken by an
+/// earlier entry skipped).
+fn joint_map(bvh: &SkeletalMotion, model: &Model, map: &JointMap) -> Result<Mapping, RetargetError> {
     let norm: Vec<String> = bvh.joints.iter().map(|j| normalize_name(&j.name)).collect();
-    let mut bvh_of: Vec<Option<usize>> = vec![None; nb];
+    let mut bvh_of: Vec<Option<usize>> = vec![None; model.nbodies()];
     let mut driver: Vec<Option<usize>> = vec![None; bvh.joints.len()];
-    for e in &options.map.entries {
+    for e in &map.entries {
         let Some(b) = model.joint_index(&e.model_joint) else {
             if e.required {
                 return Err(RetargetError::UnknownModelJoint(e.model_joint.clone()));
@@ -427,30 +468,7 @@ pub fn retarget(bvh: &SkeletalMotion, model: &Model, options: &RetargetOptions) 
         if bvh_of[b].is_some() {
             continue;
         }
-        let mut chosen = None;
-        'names: for name in &e.bvh_names {
-            let n = normalize_name(name);
-            for (j, nj) in norm.iter().enumerate() {
-                if *nj != n {
-                    continue;
-                }
-                match driver[j] {
-                    None => {
-                        chosen = Some(j);
-                        break 'names;
-                    }
-                    Some(other) if e.required => {
-                        return Err(RetargetError::DuplicateBvhJoint {
-                            bvh: bvh.joints[j].name.clone(),
-                            first: model.joint(other).name().to_string(),
-                            second: e.model_joint.clone(),
-                        });
-                    }
-                    Some(_) => {}
-                }
-            }
-        }
-        match chosen {
+        match choose_bvh_joint(bvh, model, e, &norm, &driver)? {
             Some(j) => {
                 bvh_of[b] = Some(j);
                 driver[j] = Some(b);
@@ -464,23 +482,74 @@ pub fn retarget(bvh: &SkeletalMotion, model: &Model, options: &RetargetOptions) 
             None => {}
         }
     }
+    Ok(Mapping { bvh_of, driver })
+}
 
-    // the model standing
-    let q_std: Vec<f64> = match model.pose("standing") {
+/// The BVH joint that drives entry `e`: the first of its names (compared
+/// in their normalized forms `norm`) that drives no model joint yet; a
+/// required entry whose name drives one already is an error.
+fn choose_bvh_joint(
+    bvh: &SkeletalMotion,
+    model: &Model,
+    e: &JointMapEntry,
+    norm: &[String],
+    driver: &[Option<usize>],
+) -> Result<Option<usize>, RetargetError> {
+    for name in &e.bvh_names {
+        let n = normalize_name(name);
+        for (j, nj) in norm.iter().enumerate() {
+            if *nj != n {
+                continue;
+            }
+            match driver[j] {
+                None => return Ok(Some(j)),
+                Some(other) if e.required => {
+                    return Err(RetargetError::DuplicateBvhJoint {
+                        bvh: bvh.joints[j].name.clone(),
+                        first: model.joint(other).name().to_string(),
+                        second: e.model_joint.clone(),
+                    });
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// The model standing.
+struct Standing {
+    /// Its configuration: the `"standing"` pose, or neutral when it has
+    /// none.
+    q: Vec<f64>,
+    /// Each body's joint motion `X_J`.
+    joint: Vec<Transform<f64>>,
+    /// Each body's world placement (its rotation is `M_b`).
+    world: Vec<Transform<f64>>,
+}
+
+/// The model in its standing pose (forward kinematics of the pose).
+fn standing(model: &Model) -> Standing {
+    let nb = model.nbodies();
+    let parents = model.parents();
+    let q: Vec<f64> = match model.pose("standing") {
         Some(q) if q.len() == model.nq() => q.to_vec(),
         _ => model.neutral().as_slice().to_vec(),
     };
     let place = model.joint_placements();
-    let mut joint_std: Vec<Transform<f64>> = vec![Transform::identity(); nb];
-    let mut m: Vec<Transform<f64>> = vec![Transform::identity(); nb];
+    let mut joint: Vec<Transform<f64>> = vec![Transform::identity(); nb];
+    let mut world: Vec<Transform<f64>> = vec![Transform::identity(); nb];
     for b in 1..nb {
         let (iq, nq) = (model.idx_q(b), model.nq_of(b));
-        joint_std[b] = model.joint(b).kind().transform(&q_std[iq..iq + nq]);
-        m[b] = m[parents[b]] * place[b] * joint_std[b];
+        joint[b] = model.joint(b).kind().transform(&q[iq..iq + nq]);
+        world[b] = world[parents[b]] * place[b] * joint[b];
     }
+    Standing { q, joint, world }
+}
 
-    // the BVH at rest
-    let rest = match options.rest {
+/// The BVH at rest: every joint's world transform in the pose `rest`.
+fn rest_pose(bvh: &SkeletalMotion, rest: RestPose) -> Result<Vec<Transform<f64>>, RetargetError> {
+    match rest {
         RestPose::Zero => bvh.rest_transforms(),
         RestPose::Frame(k) => {
             if k >= bvh.nframes() {
@@ -489,116 +558,216 @@ pub fn retarget(bvh: &SkeletalMotion, model: &Model, options: &RetargetOptions) 
             bvh.global_transforms(k)
         }
     }
-    .ok_or(RetargetError::Frame { frame: 0, found: 0, expected: nch })?;
+    .ok_or(RetargetError::Frame { frame: 0, found: 0, expected: bvh.channel_count() })
+}
 
-    // the scale
-    let scale = match options.scale {
-        Scale::Fixed(s) if s.is_finite() && s > 0.0 => s,
-        Scale::Fixed(s) => return Err(RetargetError::Scale(format!("the scale must be a positive number, got {s}"))),
-        Scale::LegLength => {
-            let (mut model_leg, mut bvh_leg) = (0.0, 0.0);
-            for leg in LEGS {
-                let bodies: Option<Vec<usize>> = leg.iter().map(|n| model.joint_index(n)).collect();
-                let Some(bodies) = bodies else { continue };
-                let joints: Option<Vec<usize>> = bodies.iter().map(|&b| bvh_of[b]).collect();
-                let Some(joints) = joints else { continue };
-                let length = |p: [Vector3<f64>; 3]| (p[1] - p[0]).norm() + (p[2] - p[1]).norm();
-                model_leg += length([0, 1, 2].map(|k| m[bodies[k]].trans));
-                bvh_leg += length([0, 1, 2].map(|k| rest[joints[k]].trans));
-            }
-            if bvh_leg <= 1e-9 {
-                return Err(RetargetError::Scale(
-                    "cannot scale by leg length: no leg (hip, knee and ankle) of the model is driven by BVH joints \
-                     apart in the rest pose; give RetargetOptions::scale = Scale::Fixed(..)"
-                        .into(),
-                ));
-            }
-            model_leg / bvh_leg
-        }
-    };
+/// The scale of the root's translation: the factor given, or the legs'
+/// ratio ([`leg_length_scale`]).
+fn root_scale(
+    scale: Scale,
+    model: &Model,
+    bvh_of: &[Option<usize>],
+    world: &[Transform<f64>],
+    rest: &[Transform<f64>],
+) -> Result<f64, RetargetError> {
+    match scale {
+        Scale::Fixed(s) if s.is_finite() && s > 0.0 => Ok(s),
+        Scale::Fixed(s) => Err(RetargetError::Scale(format!("the scale must be a positive number, got {s}"))),
+        Scale::LegLength => leg_length_scale(model, bvh_of, world, rest),
+    }
+}
 
-    // the nearest driven ancestor of each body (0: none)
+/// The model's leg length standing (hip–knee plus knee–ankle, placements
+/// `world`) over the BVH's at rest, summed over the legs whose three
+/// joints the BVH drives.
+fn leg_length_scale(
+    model: &Model,
+    bvh_of: &[Option<usize>],
+    world: &[Transform<f64>],
+    rest: &[Transform<f64>],
+) -> Result<f64, RetargetError> {
+    let (mut model_leg, mut bvh_leg) = (0.0, 0.0);
+    for leg in LEGS {
+        let bodies: Option<Vec<usize>> = leg.iter().map(|n| model.joint_index(n)).collect();
+        let Some(bodies) = bodies else { continue };
+        let joints: Option<Vec<usize>> = bodies.iter().map(|&b| bvh_of[b]).collect();
+        let Some(joints) = joints else { continue };
+        let length = |p: [Vector3<f64>; 3]| (p[1] - p[0]).norm() + (p[2] - p[1]).norm();
+        model_leg += length([0, 1, 2].map(|k| world[bodies[k]].trans));
+        bvh_leg += length([0, 1, 2].map(|k| rest[joints[k]].trans));
+    }
+    if bvh_leg <= 1e-9 {
+        return Err(RetargetError::Scale(
+            "cannot scale by leg length: no leg (hip, knee and ankle) of the model is driven by BVH joints \
+             apart in the rest pose; give RetargetOptions::scale = Scale::Fixed(..)"
+                .into(),
+        ));
+    }
+    Ok(model_leg / bvh_leg)
+}
+
+/// The nearest driven ancestor of each body (0: none).
+fn driven_ancestors(parents: &[usize], bvh_of: &[Option<usize>]) -> Vec<usize> {
+    let nb = bvh_of.len();
     let mut driven_ancestor = vec![0usize; nb];
     for b in 1..nb {
         let p = parents[b];
         driven_ancestor[b] = if p != 0 && bvh_of[p].is_some() { p } else { driven_ancestor[p] };
     }
-    // alignment of the rest bones: A_b
+    driven_ancestor
+}
+
+/// Whether BVH joint `a` is an ancestor of BVH joint `j`.
+fn is_bvh_ancestor(bvh: &SkeletalMotion, a: usize, mut j: usize) -> bool {
+    while let Some(p) = bvh.joints[j].parent {
+        if p == a {
+            return true;
+        }
+        j = p;
+    }
+    false
+}
+
+/// The alignment of the rest bones, `A_b` per body: the rotation that best
+/// turns the BVH rest bones from a driven body's joint towards its driven
+/// children's (through `c`) into the model's standing ones (placements
+/// `world`); a driven body with no such child takes its driven ancestor's,
+/// the root and the bodies not driven the identity.
+fn bone_alignment(
+    bvh: &SkeletalMotion,
+    model: &Model,
+    c: &Matrix3<f64>,
+    bvh_of: &[Option<usize>],
+    world: &[Transform<f64>],
+    rest: &[Transform<f64>],
+) -> Vec<Matrix3<f64>> {
+    let nb = model.nbodies();
+    let parents = model.parents();
+    let driven_ancestor = driven_ancestors(parents, bvh_of);
     let mut align = vec![Matrix3::identity(); nb];
-    if options.align_bones {
-        let is_bvh_ancestor = |a: usize, mut j: usize| {
-            while let Some(p) = bvh.joints[j].parent {
-                if p == a {
-                    return true;
-                }
-                j = p;
-            }
-            false
-        };
-        for b in 1..nb {
-            let Some(j) = bvh_of[b] else { continue };
-            if parents[b] == 0 {
+    for b in 1..nb {
+        let Some(j) = bvh_of[b] else { continue };
+        if parents[b] == 0 {
+            continue;
+        }
+        let (mut from, mut to) = (vec![], vec![]);
+        for cb in b + 1..model.subtree_end(b) {
+            let Some(cj) = bvh_of[cb] else { continue };
+            if driven_ancestor[cb] != b || !is_bvh_ancestor(bvh, j, cj) {
                 continue;
             }
-            let (mut from, mut to) = (vec![], vec![]);
-            for cb in b + 1..model.subtree_end(b) {
-                let Some(cj) = bvh_of[cb] else { continue };
-                if driven_ancestor[cb] != b || !is_bvh_ancestor(j, cj) {
-                    continue;
-                }
-                let a = c * (rest[cj].trans - rest[j].trans);
-                let d = m[cb].trans - m[b].trans;
-                if a.norm() > 1e-9 && d.norm() > 1e-9 {
-                    from.push(a.normalize());
-                    to.push(d.normalize());
-                }
+            let a = c * (rest[cj].trans - rest[j].trans);
+            let d = world[cb].trans - world[b].trans;
+            if a.norm() > 1e-9 && d.norm() > 1e-9 {
+                from.push(a.normalize());
+                to.push(d.normalize());
             }
-            align[b] = if from.is_empty() { align[driven_ancestor[b]] } else { best_rotation(&from, &to) };
         }
+        align[b] = if from.is_empty() { align[driven_ancestor[b]] } else { best_rotation(&from, &to) };
     }
-    // the constant factors Aᵀ M of the world rotations
-    let target: Vec<Matrix3<f64>> = (0..nb).map(|b| align[b].transpose() * m[b].rot).collect();
+    align
+}
 
-    // the frames
-    let mut q_all = Vec::with_capacity(bvh.nframes());
-    let mut near = q_std.clone();
-    let mut w = vec![Matrix3::identity(); nb];
-    for f in 0..bvh.nframes() {
-        let g = bvh.global_transforms(f).ok_or(RetargetError::Frame { frame: f, found: 0, expected: nch })?;
-        let mut q = q_std.clone();
-        for b in 1..nb {
+/// What every frame's retargeting reads.
+struct Frames<'a> {
+    bvh: &'a SkeletalMotion,
+    model: &'a Model,
+    /// `C`: BVH world → model world.
+    c: Matrix3<f64>,
+    /// The BVH joint driving each body.
+    bvh_of: &'a [Option<usize>],
+    standing: &'a Standing,
+    /// The BVH at rest.
+    rest: &'a [Transform<f64>],
+    /// The constant factors `Aᵀ M` of the bodies' world rotations.
+    target: &'a [Matrix3<f64>],
+    root_position: RootPosition,
+    /// The scale of the root's translation.
+    scale: f64,
+}
+
+impl Frames<'_> {
+    /// The configuration of every frame: the standing one with each driven
+    /// joint's coordinates, nearest the previous frame's.
+    fn configurations(&self) -> Result<Vec<Vec<f64>>, RetargetError> {
+        let nch = self.bvh.channel_count();
+        let mut q_all = Vec::with_capacity(self.bvh.nframes());
+        let mut near = self.standing.q.clone();
+        let mut w = vec![Matrix3::identity(); self.model.nbodies()];
+        for f in 0..self.bvh.nframes() {
+            let g = self.bvh.global_transforms(f).ok_or(RetargetError::Frame { frame: f, found: 0, expected: nch })?;
+            let mut q = self.standing.q.clone();
+            self.world_rotations(&g, &mut w);
+            self.coordinates(&g, &w, &near, &mut q);
+            near.clone_from(&q);
+            q_all.push(q);
+        }
+        Ok(q_all)
+    }
+
+    /// `W_b` of every body in the frame whose BVH joints' world transforms
+    /// are `g`: a driven body's `C G_j G⁰_jᵀ Cᵀ · A_bᵀ M_b`, another's its
+    /// parent's turned by its standing joint.
+    fn world_rotations(&self, g: &[Transform<f64>], w: &mut [Matrix3<f64>]) {
+        let (parents, place) = (self.model.parents(), self.model.joint_placements());
+        let c = self.c;
+        for b in 1..self.model.nbodies() {
             let p = parents[b];
-            w[b] = match bvh_of[b] {
-                Some(j) => c * g[j].rot * rest[j].rot.transpose() * c.transpose() * target[b],
-                None => w[p] * place[b].rot * joint_std[b].rot,
+            w[b] = match self.bvh_of[b] {
+                Some(j) => c * g[j].rot * self.rest[j].rot.transpose() * c.transpose() * self.target[b],
+                None => w[p] * place[b].rot * self.standing.joint[b].rot,
             };
         }
-        for b in 1..nb {
-            let Some(j) = bvh_of[b] else { continue };
+    }
+
+    /// The driven joints' coordinates into `q`, each from its motion
+    /// `(W_parent X_tree)⁻¹ W_b` (the root's with its position), nearest
+    /// `near`.
+    fn coordinates(&self, g: &[Transform<f64>], w: &[Matrix3<f64>], near: &[f64], q: &mut [f64]) {
+        let (model, parents, place) = (self.model, self.model.parents(), self.model.joint_placements());
+        for b in 1..model.nbodies() {
+            let Some(j) = self.bvh_of[b] else { continue };
             let p = parents[b];
             let x = if p == 0 {
-                let pos = match options.root_position {
-                    RootPosition::Absolute => c * g[j].trans * scale,
-                    RootPosition::RelativeToRest => m[b].trans + c * (g[j].trans - rest[j].trans) * scale,
-                };
-                place[b].inverse() * Transform::new(w[b], pos)
+                place[b].inverse() * Transform::new(w[b], self.root_position(b, j, &g[j]))
             } else {
-                Transform::new((w[p] * place[b].rot).transpose() * w[b], joint_std[b].trans)
+                Transform::new((w[p] * place[b].rot).transpose() * w[b], self.standing.joint[b].trans)
             };
             let (iq, nq) = (model.idx_q(b), model.nq_of(b));
             let kind: &JointType<f64> = model.joint(b).kind();
             kind.coordinates_of(&x, &near[iq..iq + nq], &mut q[iq..iq + nq]);
         }
-        near.clone_from(&q);
-        q_all.push(q);
     }
 
+    /// The world position of root body `b`, driven by BVH joint `j` whose
+    /// world transform is `g` (see [`RootPosition`]).
+    fn root_position(&self, b: usize, j: usize, g: &Transform<f64>) -> Vector3<f64> {
+        let (c, scale) = (self.c, self.scale);
+        match self.root_position {
+            RootPosition::Absolute => c * g.trans * scale,
+            RootPosition::RelativeToRest => self.standing.world[b].trans + c * (g.trans - self.rest[j].trans) * scale,
+        }
+    }
+}
+
+/// The retargeted motion with its report: the joints mapped, the BVH
+/// joints that drove nothing, the model joints nothing drove.
+fn retargeted(
+    bvh: &SkeletalMotion,
+    model: &Model,
+    bvh_of: &[Option<usize>],
+    driver: &[Option<usize>],
+    q: Vec<Vec<f64>>,
+    scale: f64,
+    c: Matrix3<f64>,
+) -> Retargeted {
+    let nb = model.nbodies();
     let used = (1..nb)
         .filter_map(|b| {
             bvh_of[b].map(|j| MappedJoint { bvh: bvh.joints[j].name.clone(), model: model.joint(b).name().to_string() })
         })
         .collect();
-    let ignored = bvh.joints.iter().zip(&driver).filter(|(_, d)| d.is_none()).map(|(j, _)| j.name.clone()).collect();
+    let ignored = bvh.joints.iter().zip(driver).filter(|(_, d)| d.is_none()).map(|(j, _)| j.name.clone()).collect();
     let unmapped = (1..nb).filter(|&b| bvh_of[b].is_none()).map(|b| model.joint(b).name().to_string()).collect();
-    Ok(Retargeted { times: bvh.times(), q: q_all, used, ignored, unmapped, scale, basis: c })
+    Retargeted { times: bvh.times(), q, used, ignored, unmapped, scale, basis: c }
 }

@@ -13,8 +13,8 @@ use super::reduced::ReducedSystem;
 use super::settings::{Formulation, IntegratorKind, Settings};
 use super::system::Simulated;
 use crate::integrate::{
-    Bdf, BdfOptions, Dopri5, Dopri5Options, Explicit, IntegrateError, Integrator, Mechanical, SemiImplicitEuler, Stats,
-    Tolerances,
+    Bdf, BdfOptions, Dopri5, Dopri5Options, EventHit, Explicit, IntegrateError, Integrator, Mechanical,
+    SemiImplicitEuler, Stats, Tolerances,
 };
 use crate::model::Model;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -208,42 +208,18 @@ fn drive<S: Simulated, I: Integrator<S>>(
 ) -> Result<Outcome, SimError> {
     let model = sys.model().clone();
     let (t0, t_end) = (0.0, settings.duration);
-    let fail = |t: f64| move |error: IntegrateError| SimError::Integration { t, error };
-    sys.forces_mut().engage(&model, q0, v0);
-    let y0 = sys.initial(q0, v0)?;
-    int.init(sys, t0, &y0).map_err(fail(t0))?;
-    let mut out = Sampler {
-        recorder: Recorder::new(&model, sys.forces()),
-        q: vec![0.0; model.nq()],
-        v: vec![0.0; model.nv()],
-        y: y0.clone(),
-        max_drift: 0.0,
-        t0,
-        rate: settings.rate,
-        next: 1,
-        last: ((t_end - t0) * settings.rate * (1.0 + 1e-12)).floor() as u64,
-    };
-    out.record(sys, &model, t0);
-    let (mut limit_events, mut reparameterizations) = (0u64, 0u64);
-    let mut contact_events = vec![];
-    let mut impacts = vec![];
-    // breakpoints strictly inside the run, in order
-    let mut breaks: Vec<f64> =
-        sys.forces().actuation.breakpoints().iter().copied().filter(|&b| b > t0 && b < t_end).collect();
-    breaks.dedup();
-    let mut next_break = 0usize;
+    let (mut out, n) = start(sys, int, &model, settings, q0, v0)?;
+    let mut tally = Tally::default();
+    let mut breaks = Breakpoints::new(sys.forces(), t0, t_end);
     let mut t = t0;
-    let mut y = vec![0.0; y0.len()];
+    let mut y = vec![0.0; n];
     let mut stopped_at = None;
     while t < t_end {
-        while next_break < breaks.len() && breaks[next_break] <= t {
-            next_break += 1;
-        }
-        let stop = if next_break < breaks.len() { breaks[next_break] } else { t_end };
+        let stop = breaks.next_stop(t, t_end);
         let report = int.step(sys, stop).map_err(fail(t))?;
         let event = report.event;
         let t_new = event.map(|hit| hit.t).unwrap_or(report.t);
-        let at_break = event.is_none() && next_break < breaks.len() && t_new >= breaks[next_break];
+        let at_break = event.is_none() && breaks.reached(t_new);
         // an event or a breakpoint restarts the integrator at t_new: the
         // samples there come from the fresh start
         out.take_until(sys, int, &model, t_new, event.is_none() && !at_break).map_err(fail(t))?;
@@ -251,26 +227,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
         if event.is_some() || at_break {
             int.interpolate(t, &mut y).map_err(fail(t))?;
             if let Some(hit) = event {
-                let handled = sys.event(&hit, &mut y)?;
-                limit_events += handled.limit as u64;
-                impacts.extend(handled.impacts);
-                reparameterizations += handled.reparameterizations as u64;
-                if !handled.contacts.is_empty() {
-                    sys.reduced(&y, &mut out.q, &mut out.v);
-                }
-                if let Some(contacts) = sys.forces_mut().contacts.as_mut() {
-                    for c in handled.contacts {
-                        let (touch, velocity) = contacts.touch_at(&model, c.contact, &out.q, &out.v);
-                        contact_events.push(ContactEvent {
-                            t,
-                            contact: contacts.environment().contacts[c.contact].name.clone(),
-                            from: c.from,
-                            to: c.to,
-                            velocity,
-                            normal_velocity: velocity.dot(&touch.normal),
-                        });
-                    }
-                }
+                handle_event(sys, &model, &hit, t, &mut y, &mut out, &mut tally)?;
             }
             // at a breakpoint the forces' slope jumps: no history across it
             int.init(sys, t, &y).map_err(fail(t))?;
@@ -280,13 +237,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
             int.interpolate(t, &mut y).map_err(fail(t))?;
             check_penetration(sys, &model, t, &y, &mut out.q, &mut out.v)?;
         }
-        let stats = int.stats();
-        progress(&Progress {
-            t,
-            duration: t_end - t0,
-            steps: stats.steps,
-            rejected_steps: stats.rejected_steps + stats.convergence_failures,
-        });
+        report_progress(int.stats(), progress, t, t_end - t0);
         if t < t_end && halt.load(Ordering::Relaxed) {
             stopped_at = Some(t);
             break;
@@ -296,12 +247,136 @@ fn drive<S: Simulated, I: Integrator<S>>(
         recording: out.recorder.recording,
         stats: int.stats().clone(),
         max_constraint_drift: out.max_drift,
-        limit_events,
-        reparameterizations,
-        contact_events,
-        impacts,
+        limit_events: tally.limit_events,
+        reparameterizations: tally.reparameterizations,
+        contact_events: tally.contact_events,
+        impacts: tally.impacts,
         stopped_at,
     })
+}
+
+/// The integration failure at time `t`, as the run's error.
+fn fail(t: f64) -> impl Fn(IntegrateError) -> SimError {
+    move |error: IntegrateError| SimError::Integration { t, error }
+}
+
+/// Starts the run at `t = 0`: the forces engaged, the integrator
+/// initialised from `(q0, v0)`, the first sample recorded. Returns the
+/// sampler and the state's dimension.
+fn start<S: Simulated, I: Integrator<S>>(
+    sys: &mut S,
+    int: &mut I,
+    model: &Model,
+    settings: &Settings,
+    q0: &[f64],
+    v0: &[f64],
+) -> Result<(Sampler, usize), SimError> {
+    let (t0, t_end) = (0.0, settings.duration);
+    sys.forces_mut().engage(model, q0, v0);
+    let y0 = sys.initial(q0, v0)?;
+    int.init(sys, t0, &y0).map_err(fail(t0))?;
+    let n = y0.len();
+    let mut out = Sampler {
+        recorder: Recorder::new(model, sys.forces()),
+        q: vec![0.0; model.nq()],
+        v: vec![0.0; model.nv()],
+        y: y0,
+        max_drift: 0.0,
+        t0,
+        rate: settings.rate,
+        next: 1,
+        last: ((t_end - t0) * settings.rate * (1.0 + 1e-12)).floor() as u64,
+    };
+    out.record(sys, model, t0);
+    Ok((out, n))
+}
+
+/// What the run's events came to.
+#[derive(Default)]
+struct Tally {
+    limit_events: u64,
+    reparameterizations: u64,
+    contact_events: Vec<ContactEvent>,
+    impacts: Vec<Impact>,
+}
+
+/// The actuation's breakpoints strictly inside the run, in order, and the
+/// next one not yet passed.
+struct Breakpoints {
+    times: Vec<f64>,
+    next: usize,
+}
+
+impl Breakpoints {
+    /// The breakpoints of `forces`' actuation strictly between `t0` and
+    /// `t_end`.
+    fn new(forces: &JointForces, t0: f64, t_end: f64) -> Self {
+        let mut times: Vec<f64> =
+            forces.actuation.breakpoints().iter().copied().filter(|&b| b > t0 && b < t_end).collect();
+        times.dedup();
+        Breakpoints { times, next: 0 }
+    }
+
+    /// Where a step from `t` stops: the first breakpoint after `t`, or the
+    /// end.
+    fn next_stop(&mut self, t: f64, t_end: f64) -> f64 {
+        while self.next < self.times.len() && self.times[self.next] <= t {
+            self.next += 1;
+        }
+        if self.next < self.times.len() { self.times[self.next] } else { t_end }
+    }
+
+    /// Whether a step that ended at `t` reached the next breakpoint.
+    fn reached(&self, t: f64) -> bool {
+        self.next < self.times.len() && t >= self.times[self.next]
+    }
+}
+
+/// Handles the event `hit` at time `t` (state `y`, changed as the event
+/// requires): counts the limit events, impacts and re-parameterisations,
+/// and records the contacts' status changes with the velocities they
+/// happened at.
+fn handle_event<S: Simulated>(
+    sys: &mut S,
+    model: &Model,
+    hit: &EventHit,
+    t: f64,
+    y: &mut [f64],
+    out: &mut Sampler,
+    tally: &mut Tally,
+) -> Result<(), SimError> {
+    let handled = sys.event(hit, y)?;
+    tally.limit_events += handled.limit as u64;
+    tally.impacts.extend(handled.impacts);
+    tally.reparameterizations += handled.reparameterizations as u64;
+    if !handled.contacts.is_empty() {
+        sys.reduced(y, &mut out.q, &mut out.v);
+    }
+    if let Some(contacts) = sys.forces_mut().contacts.as_mut() {
+        for c in handled.contacts {
+            let (touch, velocity) = contacts.touch_at(model, c.contact, &out.q, &out.v);
+            tally.contact_events.push(ContactEvent {
+                t,
+                contact: contacts.environment().contacts[c.contact].name.clone(),
+                from: c.from,
+                to: c.to,
+                velocity,
+                normal_velocity: velocity.dot(&touch.normal),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Reports the run's progress at time `t` of `duration`, with the
+/// integrator's work `stats`.
+fn report_progress(stats: &Stats, progress: &mut dyn FnMut(&Progress), t: f64, duration: f64) {
+    progress(&Progress {
+        t,
+        duration,
+        steps: stats.steps,
+        rejected_steps: stats.rejected_steps + stats.convergence_failures,
+    });
 }
 
 /// Stops the run when a contact is deeper than the environment's bound.
