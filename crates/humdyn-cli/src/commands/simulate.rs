@@ -8,9 +8,7 @@ use crate::output::write_atomic;
 use anyhow::{Context, Result, bail};
 use humdyn::model::Layout;
 use humdyn::model::Model;
-use humdyn::scenario::{
-    BodySpec, ForcesSpec, InitialSpec, ResolveError, Scenario, ScenarioSpec, SimulationSpec, SpecError,
-};
+use humdyn::scenario::{BodySpec, ForcesSpec, InitialSpec, ResolveError, Scenario, ScenarioSpec, SpecError};
 use humdyn::sim::{Formulation, IntegratorKind, Outcome, Progress, Settings, simulate_with_stop};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value, json};
@@ -111,7 +109,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
             torques: args.torques.as_ref().map(|t| t.display().to_string()),
             ..Default::default()
         },
-        simulation: SimulationSpec {
+        simulation: Settings {
             duration: args.duration,
             rate: args.rate,
             formulation: args.formulation,

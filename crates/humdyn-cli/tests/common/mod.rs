@@ -2,6 +2,11 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+
+#[path = "../../../humdyn/tests/common/data.rs"]
+mod data;
+#[allow(unused_imports)] // each test binary uses some of the helpers
+pub use data::{data_dir, in_ci};
 use std::process::{Command, Output};
 
 pub fn repo() -> PathBuf {
@@ -35,26 +40,4 @@ pub fn tmp(name: &str) -> PathBuf {
 
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// Whether the tests run under CI: `CI` set to anything but empty, `0` or
-/// `false` (the rule of the browser check in `report.rs`).
-pub fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
-}
-
-/// The shared walking trial's folder (`$HUMDYN_DATA/opensim-gait10dof`,
-/// else `../shared/data/opensim-gait10dof` beside the repository), `None`
-/// after printing `SKIPPED` when it is absent. Under CI ([`in_ci`]), where
-/// the data are present by contract, a missing folder fails the test
-/// instead, naming the path.
-pub fn data_dir() -> Option<PathBuf> {
-    let base = std::env::var_os("HUMDYN_DATA").map(PathBuf::from).unwrap_or_else(|| repo().join("../shared/data"));
-    let d = base.join("opensim-gait10dof");
-    if d.join("subject01.osim").exists() {
-        return Some(d.canonicalize().unwrap_or(d));
-    }
-    assert!(!in_ci(), "the walking trial is not at {} (CI has it by contract; set HUMDYN_DATA)", d.display());
-    eprintln!("SKIPPED: the walking trial is not at {} (set HUMDYN_DATA)", d.display());
-    None
 }

@@ -125,5 +125,5 @@ pub use resolve::Scenario;
 pub use spec::{
     ActuationLaw, ActuationSpec, BallSpec, BodySpec, CheckSpec, During, EnvironmentSpec, FeetSpec, ForcesSpec,
     GaitSpec, GripSpec, HandholdSpec, HoldPoseSpec, HumanSpec, InitialSpec, KeyFramesSpec, MotionSpec, OutputSpec,
-    ReferenceSpec, ResidualsSpec, ScenarioSpec, Side, SimulationSpec, Statistic, TrampolineSpec,
+    ReferenceSpec, ResidualsSpec, ScenarioSpec, Side, Statistic, TrampolineSpec,
 };

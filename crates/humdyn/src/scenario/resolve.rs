@@ -7,7 +7,7 @@ use super::checks::check_checks;
 use super::environment::{ball_name, environment, with_bodies};
 use super::error::{ResolveError, SpecError, bad};
 use super::spec::{
-    ActuationLaw, ActuationSpec, BodySpec, CheckSpec, InitialSpec, MotionSpec, OutputSpec, ScenarioSpec, SimulationSpec,
+    ActuationLaw, ActuationSpec, BodySpec, CheckSpec, InitialSpec, MotionSpec, OutputSpec, ScenarioSpec,
 };
 use crate::algorithms::{JointLimits, LimitLaw};
 use crate::human::{HumanError, HumanOptions, human};
@@ -429,19 +429,10 @@ fn prescribed(model: &Model, m: &MotionSpec) -> Result<PrescribedMotion, SpecErr
 }
 
 /// The integration settings of `[simulation]`, checked.
-fn settings(s: &SimulationSpec) -> Result<Settings, SpecError> {
-    let settings = Settings {
-        duration: s.duration,
-        rate: s.rate,
-        formulation: s.formulation,
-        integrator: s.integrator,
-        rtol: s.rtol,
-        atol: s.atol,
-        step: s.step,
-    };
-    settings.check().map_err(|e| match e {
+fn settings(s: &Settings) -> Result<Settings, SpecError> {
+    s.check().map_err(|e| match e {
         SimError::Setting { name, problem } => bad(&format!("simulation.{name}"), problem),
         other => bad("simulation", other.to_string()),
     })?;
-    Ok(settings)
+    Ok(s.clone())
 }

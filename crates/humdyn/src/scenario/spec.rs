@@ -6,7 +6,7 @@ use crate::algorithms::LimitLaw;
 use crate::contact::{CompliantLaw, Environment, RigidLaw};
 use crate::error::named_choices;
 use crate::human::{Sex, Variant};
-use crate::sim::{Formulation, IntegratorKind, Settings};
+use crate::sim::Settings;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -30,7 +30,7 @@ pub struct ScenarioSpec {
     pub environment: Option<EnvironmentSpec>,
     /// Integration settings.
     #[serde(default)]
-    pub simulation: SimulationSpec,
+    pub simulation: Settings,
     /// The files written.
     #[serde(default)]
     pub output: OutputSpec,
@@ -492,41 +492,6 @@ impl Default for ForcesSpec {
             limit_damping: law.damping,
             torques: None,
             hold_pose: None,
-        }
-    }
-}
-
-/// `[simulation]`: the [`Settings`](crate::sim::Settings).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct SimulationSpec {
-    /// Simulated time, s.
-    pub duration: f64,
-    /// Output samples per second.
-    pub rate: f64,
-    /// The equations: `reduced` or `body`.
-    pub formulation: Formulation,
-    /// `bdf`, `rk45` or `semi-implicit`.
-    pub integrator: IntegratorKind,
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance.
-    pub atol: f64,
-    /// Semi-implicit Euler step, s.
-    pub step: f64,
-}
-
-impl Default for SimulationSpec {
-    fn default() -> Self {
-        let s = Settings::default();
-        SimulationSpec {
-            duration: s.duration,
-            rate: s.rate,
-            formulation: s.formulation,
-            integrator: s.integrator,
-            rtol: s.rtol,
-            atol: s.atol,
-            step: s.step,
         }
     }
 }

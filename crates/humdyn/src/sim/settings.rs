@@ -41,8 +41,10 @@ crate::error::named_choices!(IntegratorKind, "bdf, rk45 or semi-implicit", {
     SemiImplicit => "semi-implicit",
 });
 
-/// How to simulate.
-#[derive(Clone, Debug, PartialEq)]
+/// How to simulate (a scenario file's `[simulation]`: every key may be
+/// left out for its default).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Settings {
     /// Simulated time, s.
     pub duration: f64,
