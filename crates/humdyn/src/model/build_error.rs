@@ -113,7 +113,7 @@ pub enum BuildError {
         /// The pose.
         name: String,
         /// What is wrong.
-        problem: String,
+        problem: crate::Error,
     },
     /// Rotation limits given to a joint without a quaternion.
     #[error(

@@ -407,7 +407,7 @@ fn check_poses(model: &Model<f64>, poses: &[PoseSpec]) -> Result<(), BuildError>
     for p in poses {
         model
             .check_configuration("pose", &p.q, 1e-9)
-            .map_err(|e| BuildError::BadPose { name: p.name.clone(), problem: e.to_string() })?;
+            .map_err(|problem| BuildError::BadPose { name: p.name.clone(), problem })?;
     }
     Ok(())
 }

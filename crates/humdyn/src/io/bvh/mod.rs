@@ -8,7 +8,7 @@
 //! `Frames:`, `Frame Time:` and one line per frame holding every joint's
 //! channel values, joints in file order.
 //!
-//! The skeleton and its motion are a [`SkeletalMotion`](crate::motion::SkeletalMotion)
+//! The skeleton and its motion are a [`SkeletalMotion`]
 //! in SI units, whose conventions (rotation order, local transforms) are
 //! the format's; a [`Bvh`] adds the file's length unit.
 //!
