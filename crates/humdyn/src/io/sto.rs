@@ -58,56 +58,78 @@ pub fn parse_file(path: &std::path::Path) -> Result<Table, ImportError> {
 /// Parses storage-file text.
 pub fn parse_str(text: &str) -> Result<Table, ImportError> {
     let mut lines = text.lines().enumerate().map(|(k, l)| (k as u32 + 1, l.trim_end_matches(['\r', '\t', ' '])));
-    let mut name = String::new();
-    let mut header = vec![];
-    let mut in_degrees = None;
-    let mut n_rows: Option<(usize, u32)> = None;
-    let mut n_columns: Option<(usize, u32)> = None;
-    let mut ended = false;
-    let mut first = true;
-    for (line, l) in lines.by_ref() {
-        let t = l.trim();
-        if t.eq_ignore_ascii_case("endheader") {
-            ended = true;
-            break;
-        }
-        match t.split_once('=') {
-            Some((k, v)) => {
-                let (k, v) = (k.trim(), v.trim());
-                let count = |v: &str| {
-                    v.parse::<usize>()
-                        .map_err(|_| ImportError::at(line, 0, format!("{k}: expected a count, got \"{v}\"")))
-                };
-                match k.to_ascii_lowercase().as_str() {
-                    "nrows" | "datarows" => n_rows = Some((count(v)?, line)),
-                    "version" => {}
-                    "ncolumns" | "datacolumns" => n_columns = Some((count(v)?, line)),
-                    "indegrees" => {
-                        in_degrees = Some(match v.to_ascii_lowercase().as_str() {
-                            "yes" | "true" => true,
-                            "no" | "false" => false,
-                            _ => {
-                                return Err(ImportError::at(
-                                    line,
-                                    0,
-                                    format!("inDegrees: expected yes or no, got \"{v}\""),
-                                ));
-                            }
-                        })
-                    }
-                    _ => header.push(t.to_string()),
-                }
+    let header = Header::read(&mut lines)?;
+    let (label_line, labels) = labels(&mut lines)?;
+    check_labels(label_line, &labels, header.n_columns)?;
+    let (rows, last_line) = rows(lines, &labels)?;
+    check_rows(&rows, label_line, last_line, header.n_rows)?;
+    Ok(Table { name: header.name, in_degrees: header.in_degrees, header: header.other, labels, rows })
+}
+
+/// The header: the lines up to `endheader`.
+#[derive(Default)]
+struct Header {
+    /// The name line (a first line without `=`).
+    name: String,
+    /// The header lines kept as they are.
+    other: Vec<String>,
+    in_degrees: Option<bool>,
+    /// `nRows` and its line.
+    n_rows: Option<(usize, u32)>,
+    /// `nColumns` and its line.
+    n_columns: Option<(usize, u32)>,
+}
+
+impl Header {
+    /// Reads the header lines up to and including `endheader`.
+    fn read<'a>(lines: &mut impl Iterator<Item = (u32, &'a str)>) -> Result<Header, ImportError> {
+        let mut h = Header::default();
+        let mut first = true;
+        for (line, l) in lines.by_ref() {
+            let t = l.trim();
+            if t.eq_ignore_ascii_case("endheader") {
+                return Ok(h);
             }
-            None if first => name = t.to_string(),
-            None if t.is_empty() => {}
-            None => header.push(t.to_string()),
+            match t.split_once('=') {
+                Some((k, v)) => h.entry(line, t, k.trim(), v.trim())?,
+                None if first => h.name = t.to_string(),
+                None if t.is_empty() => {}
+                None => h.other.push(t.to_string()),
+            }
+            first = false;
         }
-        first = false;
+        Err(ImportError::at(0, 0, "no `endheader` line: not an OpenSim storage (.sto/.mot) file"))
     }
-    if !ended {
-        return Err(ImportError::at(0, 0, "no `endheader` line: not an OpenSim storage (.sto/.mot) file"));
+
+    /// A `key=value` line `t` on `line`: the counts, `inDegrees`, the
+    /// version (dropped) or a line kept as it is.
+    fn entry(&mut self, line: u32, t: &str, k: &str, v: &str) -> Result<(), ImportError> {
+        let count = |v: &str| {
+            v.parse::<usize>().map_err(|_| ImportError::at(line, 0, format!("{k}: expected a count, got \"{v}\"")))
+        };
+        match k.to_ascii_lowercase().as_str() {
+            "nrows" | "datarows" => self.n_rows = Some((count(v)?, line)),
+            "version" => {}
+            "ncolumns" | "datacolumns" => self.n_columns = Some((count(v)?, line)),
+            "indegrees" => {
+                self.in_degrees = Some(match v.to_ascii_lowercase().as_str() {
+                    "yes" | "true" => true,
+                    "no" | "false" => false,
+                    _ => {
+                        return Err(ImportError::at(line, 0, format!("inDegrees: expected yes or no, got \"{v}\"")));
+                    }
+                })
+            }
+            _ => self.other.push(t.to_string()),
+        }
+        Ok(())
     }
-    let (label_line, labels) = loop {
+}
+
+/// The first non-blank line after the header: the column labels and its
+/// line.
+fn labels<'a>(lines: &mut impl Iterator<Item = (u32, &'a str)>) -> Result<(u32, Vec<String>), ImportError> {
+    loop {
         match lines.next() {
             None => {
                 return Err(ImportError::at(0, 0, "the file ends after `endheader`: expected a line of column labels"));
@@ -121,10 +143,15 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
                 } else {
                     l.split_whitespace().map(str::to_string).collect()
                 };
-                break (line, labels);
+                return Ok((line, labels));
             }
         }
-    };
+    }
+}
+
+/// The labels start with `time`, are as many as a declared `nColumns` and
+/// are unique.
+fn check_labels(label_line: u32, labels: &[String], n_columns: Option<(usize, u32)>) -> Result<(), ImportError> {
     if !labels[0].eq_ignore_ascii_case("time") {
         return Err(ImportError::at(
             label_line,
@@ -146,35 +173,23 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
             return Err(ImportError::at(label_line, 0, format!("column label \"{l}\" appears twice")));
         }
     }
-    let mut rows = vec![];
-    let mut last_line = label_line;
+    Ok(())
+}
+
+/// The data rows (blank lines skipped), times increasing, and the line of
+/// the last (none without rows).
+fn rows<'a>(
+    lines: impl Iterator<Item = (u32, &'a str)>,
+    labels: &[String],
+) -> Result<(Vec<Vec<f64>>, Option<u32>), ImportError> {
+    let mut rows: Vec<Vec<f64>> = vec![];
+    let mut last_line = None;
     for (line, l) in lines {
         if l.trim().is_empty() {
             continue;
         }
-        let mut row = Vec::with_capacity(labels.len());
-        for (k, tok) in l.split(['\t', ' ']).filter(|s| !s.is_empty()).enumerate() {
-            let label = labels.get(k).map_or("(beyond the labels)", String::as_str);
-            let x: f64 = tok.parse().map_err(|_| {
-                ImportError::at(line, k as u32 + 1, format!("column {} (`{label}`): \"{tok}\" is not a number", k + 1))
-            })?;
-            if !x.is_finite() {
-                return Err(ImportError::at(
-                    line,
-                    k as u32 + 1,
-                    format!("column {} (`{label}`): {x} is not a finite number", k + 1),
-                ));
-            }
-            row.push(x);
-        }
-        if row.len() != labels.len() {
-            return Err(ImportError::at(
-                line,
-                0,
-                format!("expected {} values (one per column label), got {}", labels.len(), row.len()),
-            ));
-        }
-        if let Some(prev) = rows.last().map(|r: &Vec<f64>| r[0])
+        let row = row(line, l, labels)?;
+        if let Some(prev) = rows.last().map(|r| r[0])
             && row[0] <= prev
         {
             return Err(ImportError::at(
@@ -184,11 +199,48 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
             ));
         }
         rows.push(row);
-        last_line = line;
+        last_line = Some(line);
     }
-    if rows.is_empty() {
+    Ok((rows, last_line))
+}
+
+/// One data row on `line`: a finite number per column label.
+fn row(line: u32, l: &str, labels: &[String]) -> Result<Vec<f64>, ImportError> {
+    let mut row = Vec::with_capacity(labels.len());
+    for (k, tok) in l.split(['\t', ' ']).filter(|s| !s.is_empty()).enumerate() {
+        let label = labels.get(k).map_or("(beyond the labels)", String::as_str);
+        let x: f64 = tok.parse().map_err(|_| {
+            ImportError::at(line, k as u32 + 1, format!("column {} (`{label}`): \"{tok}\" is not a number", k + 1))
+        })?;
+        if !x.is_finite() {
+            return Err(ImportError::at(
+                line,
+                k as u32 + 1,
+                format!("column {} (`{label}`): {x} is not a finite number", k + 1),
+            ));
+        }
+        row.push(x);
+    }
+    if row.len() != labels.len() {
+        return Err(ImportError::at(
+            line,
+            0,
+            format!("expected {} values (one per column label), got {}", labels.len(), row.len()),
+        ));
+    }
+    Ok(row)
+}
+
+/// There are rows, as many as a declared `nRows`.
+fn check_rows(
+    rows: &[Vec<f64>],
+    label_line: u32,
+    last_line: Option<u32>,
+    n_rows: Option<(usize, u32)>,
+) -> Result<(), ImportError> {
+    let Some(last_line) = last_line else {
         return Err(ImportError::at(label_line, 0, "no data rows after the column labels"));
-    }
+    };
     if let Some((n, line)) = n_rows
         && n != rows.len()
     {
@@ -202,5 +254,5 @@ pub fn parse_str(text: &str) -> Result<Table, ImportError> {
             ),
         ));
     }
-    Ok(Table { name, in_degrees, header, labels, rows })
+    Ok(())
 }

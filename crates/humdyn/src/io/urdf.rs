@@ -236,25 +236,68 @@ pub fn parse_str(text: &str, options: &UrdfOptions) -> Result<UrdfImport, Import
     }
     let robot_name = robot.attribute("name").unwrap_or("robot");
     let mut notes = vec![];
+    let (links, joints) = read_elements(&robot, &mut notes)?;
+    let link_index = index_links(&links)?;
+    if links.is_empty() {
+        return Err(err_at(&robot, "the robot has no <link>"));
+    }
+    let parent_joint = parent_joints(&joints, &link_index, links.len())?;
+    let root = root_link(&robot, &links, &parent_joint)?;
+    let mut b = ModelBuilder::new(robot_name);
+    b.require_triangle_inequality(false);
+    let world_alias = attach_root(&mut b, &links[root], options, &mut notes)?;
+    for j in &joints {
+        add_joint(&mut b, j, &links[link_index[j.child]], world_alias, &mut notes)?;
+    }
+    if options.strict
+        && let Some(n) = notes.first()
+    {
+        return Err(ImportError::at(n.line, 0, format!("--strict: {n}")));
+    }
+    let lines = element_lines(&links, &joints);
+    let model = b.build().map_err(|e| build_error(e, &lines))?;
+    check_mass_matrix(&model).map_err(|e| build_error(e, &lines))?;
+    Ok(UrdfImport { model, notes })
+}
+
+/// The robot's `<link>` and `<joint>` elements, in file order; a note for
+/// each other element.
+fn read_elements<'a>(
+    robot: &Node<'a, '_>,
+    notes: &mut Vec<Note>,
+) -> Result<(Vec<Link<'a>>, Vec<UJoint<'a>>), ImportError> {
     let mut links: Vec<Link> = vec![];
     let mut joints: Vec<UJoint> = vec![];
     for c in robot.children().filter(|c| c.is_element()) {
         match c.tag_name().name() {
-            "link" => links.push(parse_link(&c, &mut notes)?),
-            "joint" => joints.push(parse_joint(&c, &mut notes)?),
-            other => note(&mut notes, NoteKind::Ignored, &c, format!("<{other}>"), "no effect on the dynamics"),
+            "link" => links.push(parse_link(&c, notes)?),
+            "joint" => joints.push(parse_joint(&c, notes)?),
+            other => note(notes, NoteKind::Ignored, &c, format!("<{other}>"), "no effect on the dynamics"),
         }
     }
+    Ok((links, joints))
+}
+
+/// Each link's index by name; two links of one name are an error.
+fn index_links<'a>(links: &[Link<'a>]) -> Result<HashMap<&'a str, usize>, ImportError> {
     let mut link_index: HashMap<&str, usize> = HashMap::new();
     for (k, l) in links.iter().enumerate() {
         if link_index.insert(l.name, k).is_some() {
             return Err(ImportError::at(l.line, 0, format!("two links are named `{}`", l.name)));
         }
     }
-    if links.is_empty() {
-        return Err(err_at(&robot, "the robot has no <link>"));
-    }
-    let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+    Ok(link_index)
+}
+
+/// Each link's parent joint (none for the root), checking that joint names
+/// are unique, that joints name existing links and that no link is the
+/// child of two joints.
+fn parent_joints(
+    joints: &[UJoint],
+    link_index: &HashMap<&str, usize>,
+    nlinks: usize,
+) -> Result<Vec<Option<usize>>, ImportError> {
+    let mut parent_joint: Vec<Option<usize>> = vec![None; nlinks];
     let mut joint_names: HashMap<&str, ()> = HashMap::new();
     for (k, j) in joints.iter().enumerate() {
         if joint_names.insert(j.name, ()).is_some() {
@@ -279,24 +322,34 @@ pub fn parse_str(text: &str, options: &UrdfOptions) -> Result<UrdfImport, Import
         }
         parent_joint[c] = Some(k);
     }
+    Ok(parent_joint)
+}
+
+/// The one link without a parent joint.
+fn root_link(robot: &Node, links: &[Link], parent_joint: &[Option<usize>]) -> Result<usize, ImportError> {
     let roots: Vec<usize> = (0..links.len()).filter(|&k| parent_joint[k].is_none()).collect();
-    let root = match roots.as_slice() {
-        [r] => *r,
-        [] => {
-            return Err(err_at(&robot, "every link has a parent joint: the joints form a cycle"));
-        }
+    match roots.as_slice() {
+        [r] => Ok(*r),
+        [] => Err(err_at(robot, "every link has a parent joint: the joints form a cycle")),
         many => {
             let names: Vec<&str> = many.iter().map(|&k| links[k].name).collect();
-            return Err(err_at(
-                &robot,
+            Err(err_at(
+                robot,
                 format!("the links {names:?} have no parent joint: a URDF tree has exactly one root link"),
-            ));
+            ))
         }
-    };
+    }
+}
 
-    let mut b = ModelBuilder::new(robot_name);
-    b.require_triangle_inequality(false);
-    let root_link = &links[root];
+/// Hangs the root link from the world: by a free joint when `floating`,
+/// welded otherwise; a root link named `world` (massless) is the world
+/// itself. Returns whether it is.
+fn attach_root(
+    b: &mut ModelBuilder,
+    root_link: &Link,
+    options: &UrdfOptions,
+    notes: &mut Vec<Note>,
+) -> Result<bool, ImportError> {
     let world_alias = root_link.name == "world";
     if world_alias {
         if root_link.mass > 0.0 {
@@ -325,120 +378,144 @@ pub fn parse_str(text: &str, options: &UrdfOptions) -> Result<UrdfImport, Import
             root_link.inertia,
         ));
     }
+    Ok(world_alias)
+}
+
+/// Each link's and joint's line by name (a joint's where both share one),
+/// for the builder's errors.
+fn element_lines(links: &[Link], joints: &[UJoint]) -> HashMap<String, u32> {
     let mut lines: HashMap<String, u32> = HashMap::new();
-    for l in &links {
+    for l in links {
         lines.insert(l.name.to_string(), l.line);
     }
-    for j in &joints {
+    for j in joints {
         lines.insert(j.name.to_string(), j.line);
-        let l = &links[link_index[j.child]];
-        let parent = if world_alias && j.parent == "world" { "world" } else { j.parent };
-        let spec =
-            |kind: JointType<f64>| BodySpec::new(l.name, parent, j.name, kind, j.origin, l.mass, l.com, l.inertia);
-        let at = |msg: &str| Note {
-            kind: NoteKind::Converted,
-            line: j.line,
-            element: format!("joint `{}`", j.name),
-            message: msg.to_string(),
-        };
-        match j.kind {
-            "revolute" | "prismatic" => {
-                let kind = if j.kind == "revolute" {
-                    JointType::Revolute { axis: j.axis }
-                } else {
-                    JointType::Prismatic { axis: j.axis }
-                };
-                let mut s = spec(kind).with_damping(vec![j.damping]);
-                match j.limits {
-                    Some((lo, hi, e, v)) => {
-                        s = s.with_limits(vec![lo], vec![hi]).with_effort(vec![e]);
-                        s.velocity_limit = Some(vec![v]);
-                    }
-                    None => notes.push(Note {
-                        kind: NoteKind::Converted,
-                        line: j.line,
-                        element: format!("joint `{}`", j.name),
-                        message: format!("a {} joint without <limit>: imported without position limits", j.kind),
-                    }),
-                }
-                b.add_body(s);
-            }
-            "continuous" => {
-                let mut s = spec(JointType::Revolute { axis: j.axis }).with_damping(vec![j.damping]);
-                s.unbounded = true;
-                if let Some((_, _, e, v)) = j.limits {
-                    s = s.with_effort(vec![e]);
-                    s.velocity_limit = Some(vec![v]);
-                }
-                b.add_body(s);
-            }
-            "fixed" => {
-                notes.push(at("fixed joint: the child link is merged into its parent body and kept as a frame"));
-                b.add_body(spec(JointType::Fixed));
-            }
-            "floating" => {
-                notes.push(at("floating joint imported as a free joint (position + unit quaternion)"));
-                b.add_body(spec(JointType::Free).with_damping(vec![j.damping; 6]));
-            }
-            "planar" => {
-                notes.push(at(
-                    "planar joint imported as two prismatic joints and a revolute joint through massless links",
-                ));
-                let (ax, ay) = plane_axes(&j.axis);
-                let l1 = format!("{}_planar_link1", j.name);
-                let l2 = format!("{}_planar_link2", j.name);
-                let z = Matrix3::zeros();
-                b.add_body(BodySpec::new(
-                    &l1,
-                    parent,
-                    format!("{}_x", j.name),
-                    JointType::Prismatic { axis: ax },
-                    j.origin,
-                    0.0,
-                    Vector3::zeros(),
-                    z,
-                ));
-                b.add_body(BodySpec::new(
-                    &l2,
-                    &l1,
-                    format!("{}_y", j.name),
-                    JointType::Prismatic { axis: ay },
-                    Transform::identity(),
-                    0.0,
-                    Vector3::zeros(),
-                    z,
-                ));
-                b.add_body(BodySpec::new(
-                    l.name,
-                    &l2,
-                    j.name,
-                    JointType::Revolute { axis: j.axis },
-                    Transform::identity(),
-                    l.mass,
-                    l.com,
-                    l.inertia,
-                ));
-            }
-            other => {
-                return Err(ImportError::at(
-                    j.line,
-                    0,
-                    format!(
-                        "joint `{}` has type \"{other}\", expected revolute, continuous, prismatic, fixed, floating or planar",
-                        j.name
-                    ),
-                ));
-            }
+    }
+    lines
+}
+
+/// A note that joint `j` was converted.
+fn converted(j: &UJoint, message: String) -> Note {
+    Note { kind: NoteKind::Converted, line: j.line, element: format!("joint `{}`", j.name), message }
+}
+
+/// Joint `j` and its child link `l` into the builder, by the joint's type.
+fn add_joint(
+    b: &mut ModelBuilder,
+    j: &UJoint,
+    l: &Link,
+    world_alias: bool,
+    notes: &mut Vec<Note>,
+) -> Result<(), ImportError> {
+    let parent = if world_alias && j.parent == "world" { "world" } else { j.parent };
+    let spec = |kind: JointType<f64>| BodySpec::new(l.name, parent, j.name, kind, j.origin, l.mass, l.com, l.inertia);
+    match j.kind {
+        "revolute" | "prismatic" => {
+            let kind = if j.kind == "revolute" {
+                JointType::Revolute { axis: j.axis }
+            } else {
+                JointType::Prismatic { axis: j.axis }
+            };
+            b.add_body(limited(j, spec(kind).with_damping(vec![j.damping]), notes));
+        }
+        "continuous" => {
+            b.add_body(continuous(j, spec(JointType::Revolute { axis: j.axis }).with_damping(vec![j.damping])));
+        }
+        "fixed" => {
+            notes.push(converted(
+                j,
+                "fixed joint: the child link is merged into its parent body and kept as a frame".into(),
+            ));
+            b.add_body(spec(JointType::Fixed));
+        }
+        "floating" => {
+            notes.push(converted(j, "floating joint imported as a free joint (position + unit quaternion)".into()));
+            b.add_body(spec(JointType::Free).with_damping(vec![j.damping; 6]));
+        }
+        "planar" => {
+            notes.push(converted(
+                j,
+                "planar joint imported as two prismatic joints and a revolute joint through massless links".into(),
+            ));
+            add_planar(b, j, l, parent);
+        }
+        other => {
+            return Err(ImportError::at(
+                j.line,
+                0,
+                format!(
+                    "joint `{}` has type \"{other}\", expected revolute, continuous, prismatic, fixed, floating or planar",
+                    j.name
+                ),
+            ));
         }
     }
-    if options.strict
-        && let Some(n) = notes.first()
-    {
-        return Err(ImportError::at(n.line, 0, format!("--strict: {n}")));
+    Ok(())
+}
+
+/// A revolute or prismatic joint's limits (position, effort, velocity);
+/// without `<limit>`, a note that it has no position limits.
+fn limited(j: &UJoint, mut s: BodySpec, notes: &mut Vec<Note>) -> BodySpec {
+    match j.limits {
+        Some((lo, hi, e, v)) => {
+            s = s.with_limits(vec![lo], vec![hi]).with_effort(vec![e]);
+            s.velocity_limit = Some(vec![v]);
+        }
+        None => {
+            notes.push(converted(j, format!("a {} joint without <limit>: imported without position limits", j.kind)))
+        }
     }
-    let model = b.build().map_err(|e| build_error(e, &lines))?;
-    check_mass_matrix(&model).map_err(|e| build_error(e, &lines))?;
-    Ok(UrdfImport { model, notes })
+    s
+}
+
+/// A continuous joint: unbounded, with the effort and velocity limits of
+/// its `<limit>` if any.
+fn continuous(j: &UJoint, mut s: BodySpec) -> BodySpec {
+    s.unbounded = true;
+    if let Some((_, _, e, v)) = j.limits {
+        s = s.with_effort(vec![e]);
+        s.velocity_limit = Some(vec![v]);
+    }
+    s
+}
+
+/// A planar joint as two prismatic joints in the plane normal to its axis
+/// and a revolute joint about it, through two massless links.
+fn add_planar(b: &mut ModelBuilder, j: &UJoint, l: &Link, parent: &str) {
+    let (ax, ay) = plane_axes(&j.axis);
+    let l1 = format!("{}_planar_link1", j.name);
+    let l2 = format!("{}_planar_link2", j.name);
+    let z = Matrix3::zeros();
+    b.add_body(BodySpec::new(
+        &l1,
+        parent,
+        format!("{}_x", j.name),
+        JointType::Prismatic { axis: ax },
+        j.origin,
+        0.0,
+        Vector3::zeros(),
+        z,
+    ));
+    b.add_body(BodySpec::new(
+        &l2,
+        &l1,
+        format!("{}_y", j.name),
+        JointType::Prismatic { axis: ay },
+        Transform::identity(),
+        0.0,
+        Vector3::zeros(),
+        z,
+    ));
+    b.add_body(BodySpec::new(
+        l.name,
+        &l2,
+        j.name,
+        JointType::Revolute { axis: j.axis },
+        Transform::identity(),
+        l.mass,
+        l.com,
+        l.inertia,
+    ));
 }
 
 /// Places a builder error at the line of the element it names.

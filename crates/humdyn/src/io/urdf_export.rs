@@ -19,7 +19,7 @@
 //! - What URDF cannot hold (springs, non-finite limits) is reported.
 
 use super::{Note, NoteKind};
-use crate::model::{FrameKind, Geometry, JointType, Model, Shape};
+use crate::model::{FrameKind, Geometry, Joint, JointType, Model, Shape};
 use crate::spatial::rotation::{Axis, rpy_from_matrix};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::Vector3;
@@ -150,15 +150,15 @@ impl Writer {
 /// limits (lower, upper, effort, velocity), damping.
 type Step = (String, &'static str, Vector3<f64>, Option<(f64, f64, f64, f64)>, f64);
 
+/// One single-axis joint of a custom joint's chain: name, URDF type, axis,
+/// coordinate.
+type ChainStep = (String, &'static str, Vector3<f64>, usize);
+
 /// A custom joint as a chain of single-axis joints, when every function is
 /// the identity of its own coordinate or zero: the translations (axes fixed
 /// in the joint frame) first, then the rotations (each axis carried by the
 /// ones before), named after the coordinates; `(name, type, axis,
 /// coordinate)`.
-/// One single-axis joint of a custom joint's chain: name, URDF type, axis,
-/// coordinate.
-type ChainStep = (String, &'static str, Vector3<f64>, usize);
-
 fn custom_steps(c: &crate::model::CustomJoint) -> Option<Vec<ChainStep>> {
     let mut used = vec![false; c.coordinates];
     let mut out = vec![];
@@ -181,6 +181,19 @@ fn finite_or(x: f64) -> f64 {
     if x.is_finite() { x } else { NO_LIMIT }
 }
 
+/// Coordinate `k`'s position limits with the effort and velocity limits of
+/// dof `kv` (finite, or [`NO_LIMIT`]), if both position limits are finite.
+fn limit(j: &Joint<f64>, k: usize, kv: usize) -> Option<(f64, f64, f64, f64)> {
+    let (lo, hi) = (j.lower_limits(), j.upper_limits());
+    (lo[k].is_finite() && hi[k].is_finite())
+        .then(|| (lo[k], hi[k], finite_or(j.effort_limits()[kv]), finite_or(j.velocity_limits()[kv])))
+}
+
+/// Dof `k`'s damping (0 without).
+fn damping(j: &Joint<f64>, k: usize) -> f64 {
+    j.damping().get(k).copied().unwrap_or(0.0)
+}
+
 /// Writes the model as URDF text; the notes say what was converted.
 pub fn export_string(model: &Model<f64>) -> (String, Vec<Note>) {
     let mut w = Writer { out: String::new(), notes: vec![] };
@@ -189,14 +202,7 @@ pub fn export_string(model: &Model<f64>) -> (String, Vec<Note>) {
     let _ = writeln!(w.out, "<robot name=\"{}\">", escape(model.name()));
     let nb = model.nbodies();
     let world_children: Vec<usize> = (1..nb).filter(|&i| model.parents()[i] == 0).collect();
-    let world_has_frames = model.frames().iter().any(|f| f.body == 0 && f.name != "world");
-    let omit_root = world_children.len() == 1
-        && matches!(model.joint(world_children[0]).kind(), JointType::Free)
-        && model.inertias()[0].mass() == 0.0
-        && !world_has_frames
-        && model.joint_placements()[world_children[0]] == Transform::identity();
-    // what is welded to the world rides on the first link merged into it
-    let world_link = model.frames().iter().position(|f| f.body == 0 && f.kind == FrameKind::Link);
+    let omit_root = omits_free_root(model, &world_children);
     if !omit_root {
         w.link("world", None);
     } else {
@@ -210,158 +216,182 @@ pub fn export_string(model: &Model<f64>) -> (String, Vec<Note>) {
         w.link_with(&model.body_names()[i], Some(&model.inertias()[i]), &shapes);
     }
     for i in 1..nb {
+        let omitted = i == world_children.first().copied().unwrap_or(0) && omit_root;
+        w.body_joint(model, i, omitted);
+    }
+    w.merged_links(model);
+    w.sites(model);
+    let _ = writeln!(w.out, "</robot>");
+    (w.out, w.notes)
+}
+
+/// Whether the model's root joint is left out: a single free joint from a
+/// massless world without frames, at the world's origin.
+fn omits_free_root(model: &Model<f64>, world_children: &[usize]) -> bool {
+    let world_has_frames = model.frames().iter().any(|f| f.body == 0 && f.name != "world");
+    world_children.len() == 1
+        && matches!(model.joint(world_children[0]).kind(), JointType::Free)
+        && model.inertias()[0].mass() == 0.0
+        && !world_has_frames
+        && model.joint_placements()[world_children[0]] == Transform::identity()
+}
+
+/// A joint that URDF has no type for as single-axis joints, in order:
+/// universal and Euler joints about their axes, a custom joint's chain,
+/// spherical joints about x, y, z, and free and spring6 joints as
+/// translations along x, y, z then those rotations.
+fn chain_steps(j: &Joint<f64>, kind: &JointType<f64>) -> Vec<Step> {
+    let mut steps: Vec<Step> = vec![];
+    let xyz = [Axis::X, Axis::Y, Axis::Z];
+    let rotations = |steps: &mut Vec<Step>| {
+        for (k, a) in xyz.iter().enumerate() {
+            steps.push((format!("{}_r{}", j.name(), a.letter()), "revolute", a.unit(), None, damping(j, k)));
+        }
+    };
+    match kind {
+        JointType::Universal { axes } => {
+            for (k, a) in axes.iter().enumerate() {
+                steps.push((format!("{}_{k}", j.name()), "revolute", *a, limit(j, k, k), damping(j, k)));
+            }
+        }
+        JointType::Euler { sequence } => {
+            for (k, a) in sequence.axes().iter().enumerate() {
+                let name = format!("{}_{}{}", j.name(), k + 1, a.letter());
+                steps.push((name, "revolute", a.unit(), limit(j, k, k), damping(j, k)));
+            }
+        }
+        JointType::Custom(c) => {
+            for (name, ty, axis, k) in custom_steps(c).unwrap_or_default() {
+                let lim =
+                    limit(j, k, k).or_else(|| (ty == "prismatic").then_some((-NO_LIMIT, NO_LIMIT, NO_LIMIT, NO_LIMIT)));
+                steps.push((name, ty, axis, lim, damping(j, k)));
+            }
+        }
+        JointType::Spherical => rotations(&mut steps),
+        _ => {
+            for (k, a) in xyz.iter().enumerate() {
+                let name = format!("{}_t{}", j.name(), a.letter());
+                let lim = Some((-NO_LIMIT, NO_LIMIT, NO_LIMIT, NO_LIMIT));
+                steps.push((name, "prismatic", a.unit(), lim, damping(j, k + 3)));
+            }
+            rotations(&mut steps);
+        }
+    }
+    steps
+}
+
+impl Writer {
+    /// Body `i`'s joint (`omitted`: the free root joint left out): revolute
+    /// (`continuous` without limits) and prismatic one to one, a free joint
+    /// from the world as `floating`, a custom joint URDF cannot express as
+    /// fixed, every other joint as a chain of single-axis joints; a note on
+    /// a spring.
+    fn body_joint(&mut self, model: &Model<f64>, i: usize, omitted: bool) {
         let j = model.joint(i);
         let parent = &model.body_names()[model.parents()[i]];
         let child = &model.body_names()[i];
         let x = model.joint_placements()[i];
-        let lo = j.lower_limits();
-        let hi = j.upper_limits();
-        let limit = |k: usize, kv: usize| -> Option<(f64, f64, f64, f64)> {
-            (lo[k].is_finite() && hi[k].is_finite())
-                .then(|| (lo[k], hi[k], finite_or(j.effort_limits()[kv]), finite_or(j.velocity_limits()[kv])))
-        };
-        let damping = |k: usize| j.damping().get(k).copied().unwrap_or(0.0);
         if j.spring().is_some() {
-            w.note(format!("joint `{}`", j.name()), "URDF has no joint springs: the stiffness is not written".into());
+            self.note(
+                format!("joint `{}`", j.name()),
+                "URDF has no joint springs: the stiffness is not written".into(),
+            );
         }
         match j.kind() {
             JointType::Fixed => {}
             JointType::Revolute { axis } => {
-                let lim = limit(0, 0);
+                let lim = limit(j, 0, 0);
                 let kind = if lim.is_some() { "revolute" } else { "continuous" };
-                w.joint(j.name(), kind, parent, child, &x, Some(axis), lim, damping(0));
+                self.joint(j.name(), kind, parent, child, &x, Some(axis), lim, damping(j, 0));
             }
             JointType::Prismatic { axis } => {
-                let lim = limit(0, 0).or_else(|| {
-                    w.note(
+                let lim = limit(j, 0, 0).or_else(|| {
+                    self.note(
                         format!("joint `{}`", j.name()),
                         format!("no position limits: written as ±{NO_LIMIT} m (URDF requires them)"),
                     );
                     Some((-NO_LIMIT, NO_LIMIT, finite_or(j.effort_limits()[0]), finite_or(j.velocity_limits()[0])))
                 });
-                w.joint(j.name(), "prismatic", parent, child, &x, Some(axis), lim, damping(0));
+                self.joint(j.name(), "prismatic", parent, child, &x, Some(axis), lim, damping(j, 0));
             }
-            JointType::Free if i == world_children.first().copied().unwrap_or(0) && omit_root => {}
+            JointType::Free if omitted => {}
             JointType::Free if model.parents()[i] == 0 => {
-                w.joint(j.name(), "floating", parent, child, &x, None, None, 0.0);
+                self.joint(j.name(), "floating", parent, child, &x, None, None, 0.0);
             }
             JointType::Custom(c) if custom_steps(c).is_none() => {
                 let q0 = vec![0.0; c.coordinates];
-                w.note(
+                self.note(
                     format!("joint `{}`", j.name()),
                     format!(
                         "custom joint whose functions are not all the identity or zero: URDF cannot express it; written as a fixed joint at its coordinates' zero ({})",
                         c.names.join(", ")
                     ),
                 );
-                w.joint(j.name(), "fixed", parent, child, &(x * c.transform(&q0)), None, None, 0.0);
+                self.joint(j.name(), "fixed", parent, child, &(x * c.transform(&q0)), None, None, 0.0);
             }
-            kind => {
-                // a chain of single-axis joints through massless links
-                let mut steps: Vec<Step> = vec![];
-                match kind {
-                    JointType::Universal { axes } => {
-                        for (k, a) in axes.iter().enumerate() {
-                            steps.push((format!("{}_{k}", j.name()), "revolute", *a, limit(k, k), damping(k)));
-                        }
-                    }
-                    JointType::Euler { sequence } => {
-                        for (k, a) in sequence.axes().iter().enumerate() {
-                            steps.push((
-                                format!("{}_{}{}", j.name(), k + 1, a.letter()),
-                                "revolute",
-                                a.unit(),
-                                limit(k, k),
-                                damping(k),
-                            ));
-                        }
-                    }
-                    JointType::Custom(c) => {
-                        for (name, ty, axis, k) in custom_steps(c).unwrap_or_default() {
-                            let lim = limit(k, k)
-                                .or_else(|| (ty == "prismatic").then_some((-NO_LIMIT, NO_LIMIT, NO_LIMIT, NO_LIMIT)));
-                            steps.push((name, ty, axis, lim, damping(k)));
-                        }
-                    }
-                    JointType::Spherical => {
-                        for (k, a) in [Axis::X, Axis::Y, Axis::Z].iter().enumerate() {
-                            steps.push((
-                                format!("{}_r{}", j.name(), a.letter()),
-                                "revolute",
-                                a.unit(),
-                                None,
-                                damping(k),
-                            ));
-                        }
-                    }
-                    _ => {
-                        for (k, a) in [Axis::X, Axis::Y, Axis::Z].iter().enumerate() {
-                            steps.push((
-                                format!("{}_t{}", j.name(), a.letter()),
-                                "prismatic",
-                                a.unit(),
-                                Some((-NO_LIMIT, NO_LIMIT, NO_LIMIT, NO_LIMIT)),
-                                damping(k + 3),
-                            ));
-                        }
-                        for (k, a) in [Axis::X, Axis::Y, Axis::Z].iter().enumerate() {
-                            steps.push((
-                                format!("{}_r{}", j.name(), a.letter()),
-                                "revolute",
-                                a.unit(),
-                                None,
-                                damping(k),
-                            ));
-                        }
-                    }
-                }
-                w.note(
-                    format!("joint `{}`", j.name()),
-                    format!(
-                        "{} joint written as {} single-axis joints through massless links ({})",
-                        kind.type_name(),
-                        steps.len(),
-                        steps.iter().map(|s| s.0.as_str()).collect::<Vec<_>>().join(", ")
-                    ),
-                );
-                let n = steps.len();
-                let mut prev = parent.clone();
-                for (k, (name, ty, axis, lim, d)) in steps.into_iter().enumerate() {
-                    let (link, xk) = if k + 1 == n {
-                        (child.clone(), if k == 0 { x } else { Transform::identity() })
-                    } else {
-                        let l = format!("{name}_link");
-                        w.link(&l, None);
-                        (l, if k == 0 { x } else { Transform::identity() })
-                    };
-                    let ty = if ty == "revolute" && lim.is_none() { "continuous" } else { ty };
-                    w.joint(&name, ty, &prev, &link, &xk, Some(&axis), lim, d);
-                    prev = link;
-                }
-            }
+            kind => self.chain(j, kind, parent, child, &x),
         }
     }
-    // merged links and sites as massless links on fixed joints
-    let frames = model.frames();
-    let frame_link = |fi: usize| -> String {
-        let f = &frames[fi];
-        if f.kind == FrameKind::Body { model.body_names()[f.body].clone() } else { f.name.clone() }
-    };
-    for m in model.merged_fixed_joints() {
-        let (pf, cf) = (&frames[m.parent_frame], &frames[m.child_frame]);
-        if Some(m.child_frame) == world_link {
-            w.link(&cf.name, Some(&model.inertias()[0].transformed(&cf.placement.inverse())));
-        } else {
-            w.link(&cf.name, None);
+
+    /// A joint as a chain of single-axis joints through massless links
+    /// from `parent` to `child`, the first at the joint's placement `x`;
+    /// a note names them.
+    fn chain(&mut self, j: &Joint<f64>, kind: &JointType<f64>, parent: &str, child: &str, x: &Transform<f64>) {
+        let steps = chain_steps(j, kind);
+        self.note(
+            format!("joint `{}`", j.name()),
+            format!(
+                "{} joint written as {} single-axis joints through massless links ({})",
+                kind.type_name(),
+                steps.len(),
+                steps.iter().map(|s| s.0.as_str()).collect::<Vec<_>>().join(", ")
+            ),
+        );
+        let n = steps.len();
+        let mut prev = parent.to_string();
+        for (k, (name, ty, axis, lim, d)) in steps.into_iter().enumerate() {
+            let (link, xk) = if k + 1 == n {
+                (child.to_string(), if k == 0 { *x } else { Transform::identity() })
+            } else {
+                let l = format!("{name}_link");
+                self.link(&l, None);
+                (l, if k == 0 { *x } else { Transform::identity() })
+            };
+            let ty = if ty == "revolute" && lim.is_none() { "continuous" } else { ty };
+            self.joint(&name, ty, &prev, &link, &xk, Some(&axis), lim, d);
+            prev = link;
         }
-        let rel = pf.placement.inverse() * cf.placement;
-        w.joint(&m.name, "fixed", &frame_link(m.parent_frame), &cf.name, &rel, None, None, 0.0);
     }
-    for f in frames.iter().filter(|f| f.kind == FrameKind::Site) {
-        w.link(&f.name, None);
-        let body_link = if f.body == 0 { "world".to_string() } else { model.body_names()[f.body].clone() };
-        w.joint(&format!("{}_site", f.name), "fixed", &body_link, &f.name, &f.placement, None, None, 0.0);
+
+    /// The fixed joints merged into their parents, as massless links (the
+    /// first link merged into the world carries the world's inertia) on
+    /// fixed joints.
+    fn merged_links(&mut self, model: &Model<f64>) {
+        let frames = model.frames();
+        // what is welded to the world rides on the first link merged into it
+        let world_link = frames.iter().position(|f| f.body == 0 && f.kind == FrameKind::Link);
+        let frame_link = |fi: usize| -> String {
+            let f = &frames[fi];
+            if f.kind == FrameKind::Body { model.body_names()[f.body].clone() } else { f.name.clone() }
+        };
+        for m in model.merged_fixed_joints() {
+            let (pf, cf) = (&frames[m.parent_frame], &frames[m.child_frame]);
+            if Some(m.child_frame) == world_link {
+                self.link(&cf.name, Some(&model.inertias()[0].transformed(&cf.placement.inverse())));
+            } else {
+                self.link(&cf.name, None);
+            }
+            let rel = pf.placement.inverse() * cf.placement;
+            self.joint(&m.name, "fixed", &frame_link(m.parent_frame), &cf.name, &rel, None, None, 0.0);
+        }
     }
-    let _ = writeln!(w.out, "</robot>");
-    (w.out, w.notes)
+
+    /// The sites, as massless links on fixed joints.
+    fn sites(&mut self, model: &Model<f64>) {
+        for f in model.frames().iter().filter(|f| f.kind == FrameKind::Site) {
+            self.link(&f.name, None);
+            let body_link = if f.body == 0 { "world".to_string() } else { model.body_names()[f.body].clone() };
+            self.joint(&format!("{}_site", f.name), "fixed", &body_link, &f.name, &f.placement, None, None, 0.0);
+        }
+    }
 }
