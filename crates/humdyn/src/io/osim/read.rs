@@ -87,7 +87,9 @@ fn check_tree(joints: &[OsimJoint], bodies: &HashMap<String, Node>) -> Result<()
             ));
         }
     }
-    if let Some((name, b)) = bodies.iter().find(|(n, _)| !seen_child.contains_key(*n)) {
+    // the first such body in the file (the map's order is not the file's)
+    let unjointed = bodies.iter().filter(|(n, _)| !seen_child.contains_key(*n)).min_by_key(|(_, b)| b.range().start);
+    if let Some((name, b)) = unjointed {
         return Err(err_at(
             b,
             format!(
