@@ -7,7 +7,7 @@ use humdyn::io::torques::parse_torques;
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
-static MODEL: OnceLock<humdyn::Model> = OnceLock::new();
+static MODEL: OnceLock<humdyn::model::Model> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };

@@ -8,9 +8,10 @@ use libfuzzer_sys::fuzz_target;
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     if let Ok(trc) = parse_str(text, "fuzz.trc") {
-        assert_eq!(trc.times.len(), trc.nframes());
-        for name in &trc.marker_names {
-            if let Some(p) = trc.mean_position(name) {
+        let m = &trc.markers;
+        assert_eq!(m.times.len(), m.nframes());
+        for name in &m.names {
+            if let Some(p) = m.mean_position(name) {
                 assert!(p.iter().all(|v| v.is_finite()));
             }
         }
