@@ -2,7 +2,7 @@
 //! `Recording`, an inverse-dynamics table): joint angles, joint torques,
 //! ground reaction forces with body-weight lines, centre-of-mass height,
 //! supporting-leg height, energies and the contact timeline, as SVG (and
-//! PNG through [`Figure::png`]).
+//! PNG through [`Figure::png`]; [`Figure::files`] gives both as files).
 //!
 //! The time-series figures are shaded by the gait phase: right single
 //! support, left single support and double support, a foot being in stance
@@ -22,8 +22,8 @@ use crate::plot::{self, Dash, HLine, Layout, LegendEntry, Panel, Series, Shade, 
 use anyhow::Result;
 use humdyn::Table;
 
-/// A joint's title and its right and left series, when present.
-type JointData = (String, Option<Vec<f64>>, Option<Vec<f64>>);
+/// A joint's title and its right and left series (empty when absent).
+type JointData = (String, [Vec<f64>; 2]);
 /// One figure: its file stem, title and SVG text.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Figure {
@@ -39,6 +39,12 @@ impl Figure {
     /// The figure as PNG, `width_px` wide.
     pub fn png(&self, width_px: u32) -> Result<Vec<u8>> {
         plot::to_png(&self.svg, width_px)
+    }
+
+    /// Its files: `<name>.svg` and `<name>.png`, 1600 px wide.
+    pub fn files(&self) -> Result<[(String, Vec<u8>); 2]> {
+        let png = self.png(1600)?;
+        Ok([(format!("{}.svg", self.name), self.svg.clone().into_bytes()), (format!("{}.png", self.name), png)])
     }
 }
 
@@ -192,6 +198,25 @@ fn edge(t: &[f64], i: usize) -> f64 {
     }
 }
 
+/// The runs of samples `0..n` over which `on(i)` holds: (first, one past
+/// the last).
+fn runs(n: usize, on: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
+    let mut out = vec![];
+    let mut start = None;
+    for i in 0..=n {
+        let here = i < n && on(i);
+        match (start, here) {
+            (None, true) => start = Some(i),
+            (Some(s), false) => {
+                out.push((s, i));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 /// `on` with its runs shorter than `min` seconds flipped: first the
 /// short gaps between two runs of `true` are filled, then the short runs
 /// of `true` dropped.
@@ -201,21 +226,7 @@ fn debounce(t: &[f64], on: &[bool], min: f64) -> Vec<bool> {
         return out;
     }
     for state in [false, true] {
-        // the runs of `state`: (first, one past the last)
-        let mut runs = vec![];
-        let mut start = None;
-        for i in 0..=out.len() {
-            let here = i < out.len() && out[i] == state;
-            match (start, here) {
-                (None, true) => start = Some(i),
-                (Some(s), false) => {
-                    runs.push((s, i));
-                    start = None;
-                }
-                _ => {}
-            }
-        }
-        for (a, b) in runs {
+        for (a, b) in runs(out.len(), |i| out[i] == state) {
             // a gap must lie between two stances; a stance may be anywhere
             let inner = a > 0 && b < out.len();
             let length = edge(t, b) - edge(t, a);
@@ -230,21 +241,12 @@ fn debounce(t: &[f64], on: &[bool], min: f64) -> Vec<bool> {
 /// The intervals `[start, end]` (times) over which `on(i)` holds, each
 /// sample covering the half-way points to its neighbours.
 fn intervals(t: &[f64], on: impl Fn(usize) -> bool) -> Vec<(f64, f64)> {
-    let n = t.len();
-    let mut out = vec![];
-    let mut start = None;
-    for i in 0..=n {
-        let state = i < n && on(i);
-        match (start, state) {
-            (None, true) => start = Some(i),
-            (Some(s), false) => {
-                out.push((edge(t, s), edge(t, i)));
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    out
+    runs(t.len(), on).into_iter().map(|(a, b)| (edge(t, a), edge(t, b))).collect()
+}
+
+/// The timeline bars of `color` over which `on(i)` holds.
+fn bars(t: &[f64], on: impl Fn(usize) -> bool, color: plot::Rgb) -> Vec<plot::Bar> {
+    intervals(t, on).into_iter().map(|(x0, x1)| plot::Bar { x0, x1, color }).collect()
 }
 
 const RIGHT_STANCE: &str = "right single support";
@@ -278,12 +280,56 @@ fn phases(t: &[f64], right: Option<&[bool]>, left: Option<&[bool]>) -> (Vec<Shad
 
 const WIDTH: u32 = 2;
 
-fn right_entry() -> LegendEntry {
-    LegendEntry::line("right", palette::RIGHT, WIDTH, Dash::Solid)
+/// How a line is drawn and named in the legend (all of [`WIDTH`]).
+struct Style {
+    label: String,
+    color: plot::Rgb,
+    dash: Dash,
 }
 
-fn left_entry() -> LegendEntry {
-    LegendEntry::line("left", palette::LEFT, WIDTH, Dash::Dashed)
+impl Style {
+    fn new(label: impl Into<String>, color: plot::Rgb, dash: Dash) -> Self {
+        Self { label: label.into(), color, dash }
+    }
+
+    /// The right side: vermillion, solid.
+    fn right() -> Self {
+        Self::new("right", palette::RIGHT, Dash::Solid)
+    }
+
+    /// The left side: blue, dashed.
+    fn left() -> Self {
+        Self::new("left", palette::LEFT, Dash::Dashed)
+    }
+
+    /// The line of `y` over `t` in this style.
+    fn series<'a>(&'a self, t: &'a [f64], y: &'a [f64]) -> Series<'a> {
+        Series { label: &self.label, x: t, y, color: self.color, width: WIDTH, dash: self.dash }
+    }
+
+    /// Its legend entry.
+    fn entry(&self) -> LegendEntry {
+        LegendEntry::line(self.label.clone(), self.color, WIDTH, self.dash)
+    }
+}
+
+/// One line per column of `data` that is not empty, styled by `styles`.
+fn lines<'a>(t: &'a [f64], data: &'a [Vec<f64>], styles: &'a [Style]) -> Vec<Series<'a>> {
+    data.iter().zip(styles).filter(|(d, _)| !d.is_empty()).map(|(d, style)| style.series(t, d)).collect()
+}
+
+/// A thin grey line at 0.
+fn zero_line() -> HLine {
+    HLine { y: 0.0, label: String::new(), color: (170, 170, 170), dash: Dash::Solid }
+}
+
+/// The figure `name` of `panels` laid out by `layout`; none without panels.
+fn draw(name: &str, layout: Layout, panels: &[Panel]) -> Result<Option<Figure>> {
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    let svg = plot::figure(&layout, panels)?;
+    Ok(Some(Figure { name: name.into(), title: layout.title, svg }))
 }
 
 /// The standard figures of a table with `labels` (time first, named
@@ -304,327 +350,311 @@ fn left_entry() -> LegendEntry {
 ///
 /// A table without a `time` column or rows gives no figure.
 pub fn figures(labels: &[String], rows: &[Vec<f64>], options: &Options) -> Result<Vec<Figure>> {
-    let c = Columns { labels, rows };
-    let Some(t) = c.get("time").filter(|t| !t.is_empty()) else { return Ok(vec![]) };
-    let t0 = t.iter().copied().find(|x| x.is_finite()).unwrap_or(0.0);
-    let t1 = t.iter().copied().rev().find(|x| x.is_finite()).unwrap_or(t0);
-    let x_range = (t1 > t0).then_some((t0, t1));
-    let right = stance(&c, &options.right_foot, options.stance_threshold);
-    let left = stance(&c, &options.left_foot, options.stance_threshold);
-    let steady = |s: &Option<Vec<bool>>| s.as_ref().map(|s| debounce(&t, s, options.min_phase));
-    let (shading, phase_legend) = phases(&t, steady(&right).as_deref(), steady(&left).as_deref());
-    let title = |s: &str| if options.title.is_empty() { s.to_string() } else { format!("{}: {s}", options.title) };
-    let layout = |name: &str, columns: usize, legend: Vec<LegendEntry>| Layout {
-        title: title(name),
-        x_label: "time (s)".into(),
-        columns,
-        legend,
-        x_range,
-        ..Layout::default()
-    };
+    let columns = Columns { labels, rows };
+    let Some(t) = columns.get("time").filter(|t| !t.is_empty()) else { return Ok(vec![]) };
+    let sheet = Sheet::new(columns, t, options);
     let mut out = vec![];
-    let mut push = |name: &str, layout: Layout, panels: &[Panel]| -> Result<()> {
-        if panels.is_empty() {
-            return Ok(());
-        }
-        let svg = plot::figure(&layout, panels)?;
-        out.push(Figure { name: name.into(), title: layout.title, svg });
-        Ok(())
-    };
+    let degrees = 180.0 / std::f64::consts::PI;
+    out.extend(sheet.joints("joint_angles", "joint angles", &options.angles, "angle (deg)", degrees, false)?);
+    out.extend(sheet.joints("joint_torques", "joint torques", &options.torques, "moment (N·m)", 1.0, true)?);
+    out.extend(sheet.ground_reactions()?);
+    out.extend(sheet.curve("com_height", "centre-of-mass height", "com_z", "height (m)")?);
+    out.extend(sheet.curve("support_leg_height", "supporting-leg height", "support_hip_height", "hip height (m)")?);
+    out.extend(sheet.energies()?);
+    out.extend(sheet.contact_timeline()?);
+    Ok(out)
+}
 
-    // joint angles and torques
-    for (name, heading, joints, y_label, scale) in [
-        ("joint_angles", "joint angles", &options.angles, "angle (deg)", 180.0 / std::f64::consts::PI),
-        ("joint_torques", "joint torques", &options.torques, "moment (N·m)", 1.0),
-    ] {
+/// What the figures of one table share: its columns and time, each foot's
+/// stance, the phase shading with its legend entries, the time range.
+struct Sheet<'a> {
+    c: Columns<'a>,
+    t: Vec<f64>,
+    options: &'a Options,
+    right: Option<Vec<bool>>,
+    left: Option<Vec<bool>>,
+    shading: Vec<Shade>,
+    phase_legend: Vec<LegendEntry>,
+    x_range: Option<(f64, f64)>,
+}
+
+impl<'a> Sheet<'a> {
+    /// The time range (of the finite times), the feet's stance and the
+    /// phase shading of the debounced stance.
+    fn new(c: Columns<'a>, t: Vec<f64>, options: &'a Options) -> Self {
+        let t0 = t.iter().copied().find(|x| x.is_finite()).unwrap_or(0.0);
+        let t1 = t.iter().copied().rev().find(|x| x.is_finite()).unwrap_or(t0);
+        let right = stance(&c, &options.right_foot, options.stance_threshold);
+        let left = stance(&c, &options.left_foot, options.stance_threshold);
+        let steady = |s: &Option<Vec<bool>>| s.as_ref().map(|s| debounce(&t, s, options.min_phase));
+        let (shading, phase_legend) = phases(&t, steady(&right).as_deref(), steady(&left).as_deref());
+        let x_range = (t1 > t0).then_some((t0, t1));
+        Self { c, t, options, right, left, shading, phase_legend, x_range }
+    }
+
+    /// The layout of the figure `heading` (after the options' title) in
+    /// `columns` columns (0: up to 3) with its `legend`.
+    fn layout(&self, heading: &str, columns: usize, legend: Vec<LegendEntry>) -> Layout {
+        let title = &self.options.title;
+        Layout {
+            title: if title.is_empty() { heading.to_string() } else { format!("{title}: {heading}") },
+            x_label: "time (s)".into(),
+            columns,
+            legend,
+            x_range: self.x_range,
+            ..Layout::default()
+        }
+    }
+
+    /// A figure legend: `lines`, then the phases that occur.
+    fn legend(&self, lines: impl IntoIterator<Item = LegendEntry>) -> Vec<LegendEntry> {
+        lines.into_iter().chain(self.phase_legend.iter().cloned()).collect()
+    }
+
+    /// A line panel over the phase shading.
+    fn panel<'s>(&self, title: &str, y_label: &str, series: Vec<Series<'s>>, hlines: Vec<HLine>) -> Panel<'s> {
+        Panel {
+            title: title.into(),
+            y_label: y_label.into(),
+            series,
+            hlines,
+            shading: self.shading.clone(),
+            ..Panel::default()
+        }
+    }
+
+    /// The figure `name` of `joints` (scaled by `scale`, negated where a
+    /// joint says so), one panel per joint with either side's column, right
+    /// solid and left dashed; `zero` draws the line at 0.
+    fn joints(
+        &self,
+        name: &str,
+        heading: &str,
+        joints: &[JointColumns],
+        y_label: &str,
+        scale: f64,
+        zero: bool,
+    ) -> Result<Option<Figure>> {
+        let sides = [Style::right(), Style::left()];
         let data: Vec<JointData> = joints
             .iter()
             .map(|j| {
                 let s = if j.negate { -scale } else { scale };
-                let side =
-                    |n: &Option<String>| n.as_ref().and_then(|n| c.get(n)).map(|v| v.iter().map(|x| s * x).collect());
-                (j.title.clone(), side(&j.right), side(&j.left))
+                let side = |n: &Option<String>| {
+                    n.as_ref()
+                        .and_then(|n| self.c.get(n))
+                        .map(|v| v.iter().map(|x| s * x).collect::<Vec<f64>>())
+                        .unwrap_or_default()
+                };
+                (j.title.clone(), [side(&j.right), side(&j.left)])
             })
-            .filter(|(_, r, l)| r.is_some() || l.is_some())
+            .filter(|(_, sides)| sides.iter().any(|s| !s.is_empty()))
             .collect();
-        let zero = name == "joint_torques";
         let panels: Vec<Panel> = data
             .iter()
-            .map(|(title, r, l)| {
-                let mut series = vec![];
-                if let Some(r) = r {
-                    series.push(Series {
-                        label: "right",
-                        x: &t,
-                        y: r,
-                        color: palette::RIGHT,
-                        width: WIDTH,
-                        dash: Dash::Solid,
-                    });
-                }
-                if let Some(l) = l {
-                    series.push(Series {
-                        label: "left",
-                        x: &t,
-                        y: l,
-                        color: palette::LEFT,
-                        width: WIDTH,
-                        dash: Dash::Dashed,
-                    });
-                }
-                Panel {
-                    title: title.clone(),
-                    y_label: y_label.into(),
-                    series,
-                    shading: shading.clone(),
-                    hlines: if zero { vec![zero_line()] } else { vec![] },
-                    ..Panel::default()
-                }
+            .map(|(title, columns)| {
+                let hlines = if zero { vec![zero_line()] } else { vec![] };
+                self.panel(title, y_label, lines(&self.t, columns, &sides), hlines)
             })
             .collect();
-        let mut legend = vec![];
-        if data.iter().any(|d| d.1.is_some()) {
-            legend.push(right_entry());
-        }
-        if data.iter().any(|d| d.2.is_some()) {
-            legend.push(left_entry());
-        }
-        legend.extend(phase_legend.iter().cloned());
-        push(name, layout(heading, 0, legend), &panels)?;
+        let drawn = sides.iter().enumerate().filter(|(k, _)| data.iter().any(|d| !d.1[*k].is_empty()));
+        let legend = self.legend(drawn.map(|(_, s)| s.entry()));
+        draw(name, self.layout(heading, 0, legend), &panels)
     }
 
-    // ground reaction forces: the right foot, the left, then the other
-    // groups (more than four of them are summed as one)
-    let all: Vec<String> = labels
-        .iter()
-        .filter_map(|l| l.strip_prefix("grf_").and_then(|g| g.strip_suffix("_z")))
-        // a table's own total (`grf_total_z`) is what the total line draws
-        .filter(|g| *g != "total")
-        .map(String::from)
-        .collect();
-    let mut groups: Vec<(String, plot::Rgb, Dash, Vec<String>)> = vec![];
-    for (g, label, color, dash) in [
-        (&options.right_foot, "right", palette::RIGHT, Dash::Solid),
-        (&options.left_foot, "left", palette::LEFT, Dash::Dashed),
-    ] {
-        if all.contains(g) {
-            groups.push((label.into(), color, dash, vec![g.clone()]));
+    /// The ground reaction forces: per group (the feet, then the others)
+    /// the vertical reaction with their total and the body-weight lines,
+    /// and the horizontal x and y components.
+    fn ground_reactions(&self) -> Result<Option<Figure>> {
+        let (styles, groups): (Vec<Style>, Vec<Vec<String>>) =
+            grf_groups(self.c.labels, self.options).into_iter().unzip();
+        if groups.is_empty() {
+            return Ok(None);
         }
-    }
-    let others: Vec<String> =
-        all.iter().filter(|g| **g != options.right_foot && **g != options.left_foot).cloned().collect();
-    if others.len() > palette::OTHERS.len() {
-        groups.push((format!("{} other groups", others.len()), palette::GREEN, Dash::Solid, others));
-    } else {
-        for (g, color) in others.into_iter().zip(palette::OTHERS) {
-            groups.push((g.replace('_', " "), color, Dash::Solid, vec![g]));
-        }
-    }
-    if !groups.is_empty() {
-        let styles: Vec<(String, plot::Rgb, Dash)> = groups.iter().map(|(l, c, d, _)| (l.clone(), *c, *d)).collect();
-        // per group, the sum of its members' component (empty when none has it)
-        let component = |axis: &str| -> Vec<Vec<f64>> {
-            groups
-                .iter()
-                .map(|(_, _, _, members)| {
-                    let cols: Vec<Vec<f64>> =
-                        members.iter().filter_map(|g| c.get(&format!("grf_{g}_{axis}"))).collect();
-                    if cols.is_empty() {
-                        return vec![];
-                    }
-                    (0..t.len()).map(|i| cols.iter().map(|col| col[i]).sum()).collect()
-                })
-                .collect()
-        };
-        let (fz, fx, fy) = (component("z"), component("x"), component("y"));
-        let total: Vec<f64> = (0..t.len()).map(|i| fz.iter().map(|f| f[i]).sum()).collect();
-        let mut vertical = side_lines(&t, &fz, &styles);
+        let (fz, fx, fy) =
+            (self.group_sums(&groups, "z"), self.group_sums(&groups, "x"), self.group_sums(&groups, "y"));
+        let total: Vec<f64> = (0..self.t.len()).map(|i| fz.iter().map(|f| f[i]).sum()).collect();
+        let total_style = Style::new("total", palette::BLACK, Dash::Solid);
+        let mut vertical = lines(&self.t, &fz, &styles);
         if groups.len() > 1 {
-            vertical.push(Series {
-                label: "total",
-                x: &t,
-                y: &total,
-                color: palette::BLACK,
-                width: 2,
-                dash: Dash::Solid,
-            });
+            vertical.push(total_style.series(&self.t, &total));
         }
         let mut hlines = vec![zero_line()];
-        if let Some(bw) = options.body_weight.filter(|w| w.is_finite() && *w > 0.0) {
-            // up to the 99th percentile (a spike draws no lines)
-            let mut sorted: Vec<f64> = total.iter().copied().filter(|f| f.is_finite()).collect();
-            sorted.sort_by(f64::total_cmp);
-            let peak = sorted.get(sorted.len() * 99 / 100).copied().unwrap_or(0.0);
-            // the multiples up to a quarter BW above the peak
-            let n = ((peak / bw + 0.25).floor() as usize).clamp(1, 6);
-            hlines.extend((1..=n).map(|k| HLine {
-                y: k as f64 * bw,
-                label: format!("{k} BW"),
-                color: palette::GREY,
-                dash: Dash::Dotted,
-            }));
+        if let Some(bw) = self.options.body_weight.filter(|w| w.is_finite() && *w > 0.0) {
+            hlines.extend(body_weight_lines(&total, bw));
         }
-        let mut panels = vec![Panel {
-            title: "vertical".into(),
-            y_label: "force (N)".into(),
-            series: vertical,
-            hlines,
-            shading: shading.clone(),
-            ..Panel::default()
-        }];
+        let mut panels = vec![self.panel("vertical", "force (N)", vertical, hlines)];
         for (axis, data) in [("horizontal x", &fx), ("horizontal y", &fy)] {
-            let series = side_lines(&t, data, &styles);
+            let series = lines(&self.t, data, &styles);
             if !series.is_empty() {
-                panels.push(Panel {
-                    title: axis.into(),
-                    y_label: "force (N)".into(),
-                    series,
-                    hlines: vec![zero_line()],
-                    shading: shading.clone(),
-                    ..Panel::default()
-                });
+                panels.push(self.panel(axis, "force (N)", series, vec![zero_line()]));
             }
         }
-        let mut legend: Vec<LegendEntry> =
-            styles.iter().map(|(l, c, d)| LegendEntry::line(l.clone(), *c, WIDTH, *d)).collect();
-        legend.extend(phase_legend.iter().cloned());
-        push("ground_reaction_forces", layout("ground reaction forces", 0, legend), &panels)?;
+        let legend = self.legend(styles.iter().map(Style::entry));
+        draw("ground_reaction_forces", self.layout("ground reaction forces", 0, legend), &panels)
     }
 
-    // single curves: CoM height, supporting-leg height
-    for (name, heading, column, y_label) in [
-        ("com_height", "centre-of-mass height", "com_z", "height (m)"),
-        ("support_leg_height", "supporting-leg height", "support_hip_height", "hip height (m)"),
-    ] {
-        if let Some(y) = c.get(column) {
-            let label = column.replace('_', " ");
-            let panel = Panel {
-                title: String::new(),
-                y_label: y_label.into(),
-                series: vec![Series {
-                    label: &label,
-                    x: &t,
-                    y: &y,
-                    color: palette::BLACK,
-                    width: WIDTH,
-                    dash: Dash::Solid,
-                }],
-                shading: shading.clone(),
-                ..Panel::default()
-            };
-            let layout = Layout { panel_size: (720, 360), ..layout(heading, 1, phase_legend.clone()) };
-            push(name, layout, &[panel])?;
-        }
-    }
-
-    // energies and their changes
-    let energies: Vec<(&str, plot::Rgb, Dash, Vec<f64>)> = [
-        ("kinetic", "kinetic_energy", palette::ORANGE, Dash::Solid),
-        ("potential", "potential_energy", palette::SKY_BLUE, Dash::Dashed),
-        ("total", "total_energy", palette::BLACK, Dash::Solid),
-    ]
-    .into_iter()
-    .filter_map(|(label, col, color, dash)| c.get(col).map(|v| (label, color, dash, v)))
-    .collect();
-    if !energies.is_empty() {
-        let changes: Vec<Vec<f64>> = energies
+    /// Per group, the sum of its members' `grf_<member>_<axis>` (empty when
+    /// none has it).
+    fn group_sums(&self, groups: &[Vec<String>], axis: &str) -> Vec<Vec<f64>> {
+        groups
             .iter()
-            .map(|(_, _, _, v)| {
+            .map(|members| {
+                let cols: Vec<Vec<f64>> =
+                    members.iter().filter_map(|g| self.c.get(&format!("grf_{g}_{axis}"))).collect();
+                if cols.is_empty() {
+                    return vec![];
+                }
+                (0..self.t.len()).map(|i| cols.iter().map(|col| col[i]).sum()).collect()
+            })
+            .collect()
+    }
+
+    /// The figure `name` of the single curve `column`, when present.
+    fn curve(&self, name: &str, heading: &str, column: &str, y_label: &str) -> Result<Option<Figure>> {
+        let Some(y) = self.c.get(column) else { return Ok(None) };
+        let style = Style::new(column.replace('_', " "), palette::BLACK, Dash::Solid);
+        let panel = self.panel("", y_label, vec![style.series(&self.t, &y)], vec![]);
+        let layout = Layout { panel_size: (720, 360), ..self.layout(heading, 1, self.phase_legend.clone()) };
+        draw(name, layout, &[panel])
+    }
+
+    /// The kinetic, potential and total energies, and their changes from
+    /// the first finite sample.
+    fn energies(&self) -> Result<Option<Figure>> {
+        let (styles, values): (Vec<Style>, Vec<Vec<f64>>) = [
+            ("kinetic", "kinetic_energy", palette::ORANGE, Dash::Solid),
+            ("potential", "potential_energy", palette::SKY_BLUE, Dash::Dashed),
+            ("total", "total_energy", palette::BLACK, Dash::Solid),
+        ]
+        .into_iter()
+        .filter_map(|(label, col, color, dash)| self.c.get(col).map(|v| (Style::new(label, color, dash), v)))
+        .unzip();
+        if values.is_empty() {
+            return Ok(None);
+        }
+        let changes: Vec<Vec<f64>> = values
+            .iter()
+            .map(|v| {
                 let v0 = v.iter().copied().find(|x| x.is_finite()).unwrap_or(0.0);
                 v.iter().map(|x| x - v0).collect()
             })
             .collect();
         let panels = vec![
-            Panel {
-                title: "energy".into(),
-                y_label: "energy (J)".into(),
-                series: energy_lines(&t, &energies, energies.iter().map(|e| &e.3).collect()),
-                shading: shading.clone(),
-                ..Panel::default()
-            },
-            Panel {
-                title: "change from the start".into(),
-                y_label: "energy change (J)".into(),
-                series: energy_lines(&t, &energies, changes.iter().collect()),
-                shading: shading.clone(),
-                hlines: vec![zero_line()],
-                ..Panel::default()
-            },
+            self.panel("energy", "energy (J)", lines(&self.t, &values, &styles), vec![]),
+            self.panel(
+                "change from the start",
+                "energy change (J)",
+                lines(&self.t, &changes, &styles),
+                vec![zero_line()],
+            ),
         ];
-        let mut legend: Vec<LegendEntry> =
-            energies.iter().map(|(l, c, d, _)| LegendEntry::line(*l, *c, WIDTH, *d)).collect();
-        legend.extend(phase_legend.iter().cloned());
-        let layout = Layout { panel_size: (560, 360), ..layout("energies", 2, legend) };
-        push("energies", layout, &panels)?;
+        let legend = self.legend(styles.iter().map(Style::entry));
+        let layout = Layout { panel_size: (560, 360), ..self.layout("energies", 2, legend) };
+        draw("energies", layout, &panels)
     }
 
-    // the contact timeline
-    let mut timeline = vec![];
-    let mut legend = vec![];
-    for (label, st, color) in [("right foot", &right, palette::RIGHT), ("left foot", &left, palette::LEFT)] {
-        if let Some(st) = st {
-            let bars = intervals(&t, |i| st[i]).into_iter().map(|(x0, x1)| plot::Bar { x0, x1, color }).collect();
-            timeline.push(plot::TimelineRow { label: label.into(), bars });
-            legend.push(LegendEntry::patch(format!("{label} in stance"), color));
+    /// The contact timeline: the feet's stance rows, then a row per
+    /// `contact_<name>` column, under the rule that says what stance is.
+    fn contact_timeline(&self) -> Result<Option<Figure>> {
+        let (mut timeline, mut legend) = self.stance_rows();
+        let (contacts, states) = self.contact_rows();
+        timeline.extend(contacts);
+        legend.extend(states);
+        if timeline.is_empty() {
+            return Ok(None);
         }
+        let panel = Panel { title: self.stance_rule(), timeline, ..Panel::default() };
+        let height = 100 + 30 * panel.timeline.len() as u32;
+        let layout = Layout { panel_size: (960, height), ..self.layout("contact timeline", 1, legend) };
+        draw("contact_timeline", layout, &[panel])
     }
-    let contacts: Vec<&String> = labels.iter().filter(|l| l.starts_with("contact_")).collect();
-    let (stick, slip) = ((palette::GREEN, "stick"), (palette::PURPLE, "slip"));
-    let mut states = [false; 2];
-    for name in contacts {
-        let v = c.get(name).unwrap_or_default();
-        let mut bars = vec![];
-        for (k, (color, _)) in [stick, slip].into_iter().enumerate() {
-            let code = (k + 1) as f64;
-            let iv = intervals(&t, |i| (v[i] - code).abs() < 0.5);
-            states[k] |= !iv.is_empty();
-            bars.extend(iv.into_iter().map(|(x0, x1)| plot::Bar { x0, x1, color }));
+
+    /// Per foot with a stance, its row and legend entry.
+    fn stance_rows(&self) -> (Vec<plot::TimelineRow>, Vec<LegendEntry>) {
+        let mut rows = vec![];
+        let mut legend = vec![];
+        for (label, st, color) in
+            [("right foot", &self.right, palette::RIGHT), ("left foot", &self.left, palette::LEFT)]
+        {
+            if let Some(st) = st {
+                rows.push(plot::TimelineRow { label: label.into(), bars: bars(&self.t, |i| st[i], color) });
+                legend.push(LegendEntry::patch(format!("{label} in stance"), color));
+            }
         }
-        let label = name.strip_prefix("contact_").unwrap_or(name).to_string();
-        timeline.push(plot::TimelineRow { label, bars });
+        (rows, legend)
     }
-    for (k, (color, label)) in [stick, slip].into_iter().enumerate() {
-        if states[k] {
-            legend.push(LegendEntry::patch(label, color));
+
+    /// Per `contact_<name>` column, its row of stick (1) and slip (2)
+    /// bars; the legend entries of the states that occur.
+    fn contact_rows(&self) -> (Vec<plot::TimelineRow>, Vec<LegendEntry>) {
+        let states = [(palette::GREEN, "stick"), (palette::PURPLE, "slip")];
+        let mut occur = [false; 2];
+        let mut rows = vec![];
+        for name in self.c.labels.iter().filter(|l| l.starts_with("contact_")) {
+            let v = self.c.get(name).unwrap_or_default();
+            let mut row = vec![];
+            for (k, (color, _)) in states.into_iter().enumerate() {
+                let code = (k + 1) as f64;
+                let state = bars(&self.t, |i| (v[i] - code).abs() < 0.5, color);
+                occur[k] |= !state.is_empty();
+                row.extend(state);
+            }
+            let label = name.strip_prefix("contact_").unwrap_or(name).to_string();
+            rows.push(plot::TimelineRow { label, bars: row });
         }
+        let legend = states.into_iter().zip(occur).filter(|(_, o)| *o).map(|((c, l), _)| LegendEntry::patch(l, c));
+        (rows, legend.collect())
     }
-    if !timeline.is_empty() {
-        let how = if c.has(&format!("grf_{}_z", options.right_foot)) || c.has(&format!("grf_{}_z", options.left_foot)) {
-            format!("stance: vertical GRF > {} N", options.stance_threshold)
+
+    /// What stance means here: the vertical reaction over the threshold
+    /// when a foot has one, else a contact closed.
+    fn stance_rule(&self) -> String {
+        let o = self.options;
+        if self.c.has(&format!("grf_{}_z", o.right_foot)) || self.c.has(&format!("grf_{}_z", o.left_foot)) {
+            format!("stance: vertical GRF > {} N", o.stance_threshold)
         } else {
             "stance: a contact closed".to_string()
-        };
-        let panel = Panel { title: how, timeline, ..Panel::default() };
-        let height = 100 + 30 * panel.timeline.len() as u32;
-        let layout = Layout { panel_size: (960, height), ..layout("contact timeline", 1, legend) };
-        push("contact_timeline", layout, &[panel])?;
+        }
     }
-    Ok(out)
 }
 
-/// A thin grey line at 0.
-fn zero_line() -> HLine {
-    HLine { y: 0.0, label: String::new(), color: (170, 170, 170), dash: Dash::Solid }
-}
-
-/// One line per column of `data` that is not empty, styled by `styles`.
-fn side_lines<'a>(t: &'a [f64], data: &'a [Vec<f64>], styles: &'a [(String, plot::Rgb, Dash)]) -> Vec<Series<'a>> {
-    data.iter()
-        .zip(styles)
-        .filter(|(d, _)| !d.is_empty())
-        .map(|(d, (label, color, dash))| Series { label, x: t, y: d, color: *color, width: WIDTH, dash: *dash })
-        .collect()
-}
-
-/// The energy lines over `data` (the energies or their changes).
-fn energy_lines<'a>(
-    t: &'a [f64],
-    energies: &'a [(&'a str, plot::Rgb, Dash, Vec<f64>)],
-    data: Vec<&'a Vec<f64>>,
-) -> Vec<Series<'a>> {
-    energies
+/// The ground-reaction groups of `labels` (each `grf_<group>_z` but a
+/// table's own `grf_total_z`, which the total line draws) with their
+/// styles: the right foot, the left, then the others (more than four of
+/// them summed as one).
+fn grf_groups(labels: &[String], options: &Options) -> Vec<(Style, Vec<String>)> {
+    let all: Vec<String> = labels
         .iter()
-        .zip(data)
-        .map(|((label, color, dash, _), y)| Series { label, x: t, y, color: *color, width: WIDTH, dash: *dash })
-        .collect()
+        .filter_map(|l| l.strip_prefix("grf_").and_then(|g| g.strip_suffix("_z")))
+        .filter(|g| *g != "total")
+        .map(String::from)
+        .collect();
+    let mut groups = vec![];
+    for (g, style) in [(&options.right_foot, Style::right()), (&options.left_foot, Style::left())] {
+        if all.contains(g) {
+            groups.push((style, vec![g.clone()]));
+        }
+    }
+    let others: Vec<String> =
+        all.iter().filter(|g| **g != options.right_foot && **g != options.left_foot).cloned().collect();
+    if others.len() > palette::OTHERS.len() {
+        let label = format!("{} other groups", others.len());
+        groups.push((Style::new(label, palette::GREEN, Dash::Solid), others));
+    } else {
+        for (g, color) in others.into_iter().zip(palette::OTHERS) {
+            groups.push((Style::new(g.replace('_', " "), color, Dash::Solid), vec![g]));
+        }
+    }
+    groups
+}
+
+/// The lines at whole body weights `bw` up to a quarter above the 99th
+/// percentile of `total` (a spike draws no lines): 1 to 6 of them.
+fn body_weight_lines(total: &[f64], bw: f64) -> impl Iterator<Item = HLine> {
+    let mut sorted: Vec<f64> = total.iter().copied().filter(|f| f.is_finite()).collect();
+    sorted.sort_by(f64::total_cmp);
+    let peak = sorted.get(sorted.len() * 99 / 100).copied().unwrap_or(0.0);
+    let n = ((peak / bw + 0.25).floor() as usize).clamp(1, 6);
+    (1..=n).map(move |k| HLine { y: k as f64 * bw, label: format!("{k} BW"), color: palette::GREY, dash: Dash::Dotted })
 }

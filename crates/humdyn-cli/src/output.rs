@@ -1,7 +1,9 @@
 //! Writing output files whole or not at all: write a temporary file next
-//! to the target, then rename it into place.
+//! to the target, then rename it into place. And a table as OpenSim's
+//! storage text, which holds no NaN.
 
 use anyhow::{Context, Result};
+use humdyn::Table;
 use std::io::Write;
 use std::path::Path;
 
@@ -55,4 +57,19 @@ pub fn print_stdout(text: &str) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         r => r.context("cannot write to standard output"),
     }
+}
+
+/// OpenSim's storage text (`.sto`) of `table`, NaN written as 0: storage
+/// files hold 0 where a value is undefined (a centre of pressure in the
+/// air).
+pub fn sto_text(table: &Table) -> String {
+    let mut t = table.clone();
+    for r in &mut t.rows {
+        for x in r.iter_mut() {
+            if x.is_nan() {
+                *x = 0.0;
+            }
+        }
+    }
+    humdyn::io::sto::to_sto(&t)
 }

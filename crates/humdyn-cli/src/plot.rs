@@ -17,6 +17,7 @@
 
 use anyhow::{Context as _, Result, anyhow};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -297,6 +298,16 @@ fn entry_width(e: &LegendEntry) -> i32 {
     u(SWATCH + 7 + GAP) + text_width(&e.label, LEGEND_PX)
 }
 
+/// A dashed or dotted line's dash and gap lengths (drawing units); none
+/// for a solid line.
+fn dashes(dash: Dash) -> Option<(i32, i32)> {
+    match dash {
+        Dash::Solid => None,
+        Dash::Dashed => Some((u(9), u(5))),
+        Dash::Dotted => Some((u(2), u(4))),
+    }
+}
+
 /// A line from `a` to `b` (drawing units) in `style` and `dash`.
 fn draw_segment(
     root: &DrawingArea<SVGBackend, Shift>,
@@ -306,10 +317,9 @@ fn draw_segment(
     dash: Dash,
 ) -> Result<()> {
     let pts = vec![a, b];
-    match dash {
-        Dash::Solid => root.draw(&PathElement::new(pts, style)),
-        Dash::Dashed => root.draw(&DashedPathElement::new(pts, u(9), u(5), style)),
-        Dash::Dotted => root.draw(&DashedPathElement::new(pts, u(2), u(4), style)),
+    match dashes(dash) {
+        None => root.draw(&PathElement::new(pts, style)),
+        Some((size, gap)) => root.draw(&DashedPathElement::new(pts, size, gap, style)),
     }
     .map_err(draw_err)
 }
@@ -443,30 +453,62 @@ fn tick_format(lo: f64, hi: f64, ticks: usize) -> impl Fn(&f64) -> String {
     }
 }
 
+/// A panel's chart: its x and y ranges in the panel's units.
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws `panel` into `area` (the texts beside the chart onto `root`):
+/// its heading, then its shading and grid and either its timeline rows or
+/// its reference lines and series. A panel without a finite range keeps
+/// its heading alone.
 fn draw_panel(
     root: &DrawingArea<SVGBackend, Shift>,
     area: &DrawingArea<SVGBackend, Shift>,
     panel: &Panel,
     layout: &Layout,
 ) -> Result<()> {
-    let (aw, _) = area.dim_in_pixel();
-    let aw = aw as i32;
-    let (ax, ay) = area.get_base_pixel();
-    let timeline = !panel.timeline.is_empty();
-    // the legend: series the figure legend does not list, for panels of two
-    // series or more
-    let legend: Vec<LegendEntry> = if timeline || panel.series.len() < 2 {
-        vec![]
-    } else {
-        let mut v: Vec<LegendEntry> = vec![];
-        for s in panel.series.iter().filter(|s| !s.label.is_empty()) {
-            let e = LegendEntry::of(s);
-            if !layout.legend.contains(&e) && !v.contains(&e) {
-                v.push(e);
-            }
+    let top = draw_heading(root, area, panel, layout)?;
+    let Some(x) = x_range(panel, layout) else { return Ok(()) };
+    let Some(y) = y_range(panel) else { return Ok(()) };
+    let y_fmt = tick_format(y.0, y.1, 6);
+    let mut chart = build_chart(area, top, panel, x, y, &y_fmt)?;
+    // the shading first, behind the grid
+    let shades = panel.shading.iter().map(|s| (s.x0, s.x1, s.color));
+    chart.draw_series(spans(shades, x, y)).map_err(draw_err)?;
+    draw_grid(&mut chart, panel, layout, x, &y_fmt)?;
+    if !panel.timeline.is_empty() {
+        return draw_timeline(root, &mut chart, panel, x);
+    }
+    draw_hlines(root, &chart, panel, x, y)?;
+    draw_lines(&mut chart, panel, y)
+}
+
+/// A panel's own legend: its series that the figure legend does not list,
+/// for line panels of two series or more.
+fn panel_legend(panel: &Panel, layout: &Layout) -> Vec<LegendEntry> {
+    let mut v: Vec<LegendEntry> = vec![];
+    if !panel.timeline.is_empty() || panel.series.len() < 2 {
+        return v;
+    }
+    for s in panel.series.iter().filter(|s| !s.label.is_empty()) {
+        let e = LegendEntry::of(s);
+        if !layout.legend.contains(&e) && !v.contains(&e) {
+            v.push(e);
         }
-        v
-    };
+    }
+    v
+}
+
+/// Draws the panel's title and its own legend at the top of `area`;
+/// returns the height they take (drawing units).
+fn draw_heading(
+    root: &DrawingArea<SVGBackend, Shift>,
+    area: &DrawingArea<SVGBackend, Shift>,
+    panel: &Panel,
+    layout: &Layout,
+) -> Result<i32> {
+    let aw = area.dim_in_pixel().0 as i32;
+    let (ax, ay) = area.get_base_pixel();
+    let legend = panel_legend(panel, layout);
     let legend_h = u(ROW_H) * legend_rows(&legend, aw - u(24)).len() as i32;
     let caption_h = if panel.title.is_empty() {
         u(4)
@@ -476,73 +518,102 @@ fn draw_panel(
         u(CAPTION_PX as i32 + 10)
     };
     draw_legend(root, &legend, ax + u(12), ay + caption_h, aw - u(24))?;
-    let top = caption_h + legend_h + if legend_h > 0 { u(4) } else { 0 };
-    let chart_area = area.clone().margin(top, u(4), 0, 0);
+    Ok(caption_h + legend_h + if legend_h > 0 { u(4) } else { 0 })
+}
 
-    // ranges
+/// The x range: the layout's, else the extent of the series and bars (an
+/// empty range made 1 wide).
+fn x_range(panel: &Panel, layout: &Layout) -> Option<(f64, f64)> {
     let xs = panel.series.iter().flat_map(|s| s.x.iter());
     let bars = panel.timeline.iter().flat_map(|r| r.bars.iter()).flat_map(|b| [&b.x0, &b.x1]);
-    let Some((x0, x1)) = layout.x_range.or_else(|| extent(xs.chain(bars))) else { return Ok(()) };
-    let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
-    let (y0, y1) = if timeline {
-        (0.0, panel.timeline.len() as f64)
-    } else {
-        let ys = panel.series.iter().flat_map(|s| s.y.iter());
-        let Some((mut y0, mut y1)) = panel.y_range.or_else(|| extent(ys)) else { return Ok(()) };
-        if panel.y_range.is_none() {
-            for h in panel.hlines.iter().filter(|h| h.y.is_finite()) {
-                (y0, y1) = (y0.min(h.y), y1.max(h.y));
-            }
-            let size = y1.abs().max(y0.abs()).max(1.0);
-            if y1 - y0 < 1e-6 * size {
-                // constant (to rounding): a range about it, not its noise
-                let mid = 0.5 * (y0 + y1);
-                let half = (0.1 * mid.abs()).max(1.0);
-                (y0, y1) = (mid - half, mid + half);
-            } else {
-                let pad = (y1 - y0) * 0.08;
-                (y0, y1) = (y0 - pad, y1 + pad);
-            }
+    let (x0, x1) = layout.x_range.or_else(|| extent(xs.chain(bars)))?;
+    Some((x0, if x1 > x0 { x1 } else { x0 + 1.0 }))
+}
+
+/// The y range: a timeline's rows; else the panel's `y_range`, or its
+/// finite data's with the reference lines, padded by 8 % (a constant
+/// widened about its value); `None` when it is not finite.
+fn y_range(panel: &Panel) -> Option<(f64, f64)> {
+    if !panel.timeline.is_empty() {
+        return Some((0.0, panel.timeline.len() as f64));
+    }
+    let ys = panel.series.iter().flat_map(|s| s.y.iter());
+    let (mut y0, mut y1) = panel.y_range.or_else(|| extent(ys))?;
+    if panel.y_range.is_none() {
+        for h in panel.hlines.iter().filter(|h| h.y.is_finite()) {
+            (y0, y1) = (y0.min(h.y), y1.max(h.y));
         }
-        if !(y0.is_finite() && y1.is_finite() && y1 > y0) {
-            return Ok(());
+        let size = y1.abs().max(y0.abs()).max(1.0);
+        if y1 - y0 < 1e-6 * size {
+            // constant (to rounding): a range about it, not its noise
+            let mid = 0.5 * (y0 + y1);
+            let half = (0.1 * mid.abs()).max(1.0);
+            (y0, y1) = (mid - half, mid + half);
+        } else {
+            let pad = (y1 - y0) * 0.08;
+            (y0, y1) = (y0 - pad, y1 + pad);
         }
-        (y0, y1)
-    };
-    let y_fmt = tick_format(y0, y1, 6);
-    let y_area = if timeline {
-        panel.timeline.iter().map(|r| text_width(&r.label, TICK_PX)).max().unwrap_or(0) + u(16)
-    } else {
-        // the widest tick label, the rotated y label and gaps
+    }
+    (y0.is_finite() && y1.is_finite() && y1 > y0).then_some((y0, y1))
+}
+
+/// The chart on `area` below its heading (`top` units): the y label area
+/// fits a timeline's row labels or the widest tick label and the rotated
+/// y label, the right margin the reference lines' labels.
+fn build_chart<'b>(
+    area: &DrawingArea<SVGBackend<'b>, Shift>,
+    top: i32,
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    y_fmt: &dyn Fn(&f64) -> String,
+) -> Result<Chart<'static, 'b>> {
+    let y_area = if panel.timeline.is_empty() {
         let widest = [y0, y1, 0.5 * (y0 + y1)].iter().map(|v| text_width(&y_fmt(v), TICK_PX)).max().unwrap_or(0);
         widest + u(DESC_PX as i32 + 22)
+    } else {
+        panel.timeline.iter().map(|r| text_width(&r.label, TICK_PX)).max().unwrap_or(0) + u(16)
     };
     let labelled = panel.hlines.iter().filter(|h| !h.label.is_empty()).map(|h| text_width(&h.label, TICK_PX)).max();
-    let right = labelled.map_or(u(24), |w| w + u(12));
-    let mut chart = ChartBuilder::on(&chart_area)
-        .margin_right(right)
+    let chart_area = area.clone().margin(top, u(4), 0, 0);
+    ChartBuilder::on(&chart_area)
+        .margin_right(labelled.map_or(u(24), |w| w + u(12)))
         .margin_left(u(4))
         .margin_top(u(4))
         .x_label_area_size(u(TICK_PX as i32 + DESC_PX as i32 + 22))
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(draw_err)?;
+        .map_err(draw_err)
+}
 
-    // the shading first, behind the grid
-    let clip = |a: f64, b: f64| (a.max(x0), b.min(x1));
-    let shades = panel.shading.iter().filter(|s| s.x1 > x0 && s.x0 < x1).map(|s| {
-        let (a, b) = clip(s.x0, s.x1);
-        Rectangle::new([(a, y0), (b, y1)], rgb(s.color).filled())
-    });
-    chart.draw_series(shades).map_err(draw_err)?;
+/// Filled rectangles from `lo` to `hi` over the spans `(start, end,
+/// colour)` that overlap `[x0, x1]`, clipped to it.
+fn spans(
+    spans: impl Iterator<Item = (f64, f64, Rgb)>,
+    (x0, x1): (f64, f64),
+    (lo, hi): (f64, f64),
+) -> impl Iterator<Item = Rectangle<(f64, f64)>> {
+    spans
+        .filter(move |&(a, b, _)| b > x0 && a < x1)
+        .map(move |(a, b, c)| Rectangle::new([(a.max(x0), lo), (b.min(x1), hi)], rgb(c).filled()))
+}
 
+/// The grid, the axes, their ticks and descriptions (a timeline has no y
+/// ticks nor y description).
+fn draw_grid(
+    chart: &mut Chart,
+    panel: &Panel,
+    layout: &Layout,
+    (x0, x1): (f64, f64),
+    y_fmt: &dyn Fn(&f64) -> String,
+) -> Result<()> {
     let x_fmt = tick_format(x0, x1, 9);
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(layout.x_label.as_str())
         .x_labels(9)
         .x_label_formatter(&x_fmt)
         .y_labels(6)
-        .y_label_formatter(&y_fmt)
+        .y_label_formatter(y_fmt)
         .bold_line_style(stroke((222, 222, 222), 1))
         .light_line_style(TRANSPARENT)
         .axis_style(stroke((60, 60, 60), 1))
@@ -550,30 +621,39 @@ fn draw_panel(
         .x_label_offset(0)
         .label_style(font(TICK_PX).color(&RGBColor(40, 40, 40)))
         .axis_desc_style(font(DESC_PX).color(&BLACK));
-    if timeline {
-        mesh.disable_y_mesh().y_labels(0);
-    } else {
+    if panel.timeline.is_empty() {
         mesh.y_desc(panel.y_label.as_str());
+    } else {
+        mesh.disable_y_mesh().y_labels(0);
     }
-    mesh.draw().map_err(draw_err)?;
+    mesh.draw().map_err(draw_err)
+}
 
-    if timeline {
-        let n = panel.timeline.len() as f64;
-        for (i, row) in panel.timeline.iter().enumerate() {
-            let (lo, hi) = (n - 1.0 - i as f64 + 0.18, n - i as f64 - 0.18);
-            let rects = row.bars.iter().filter(|b| b.x1 > x0 && b.x0 < x1).map(|b| {
-                let (a, c) = clip(b.x0, b.x1);
-                Rectangle::new([(a, lo), (c, hi)], rgb(b.color).filled())
-            });
-            chart.draw_series(rects).map_err(draw_err)?;
-            let (px, py) = chart.backend_coord(&(x0, n - 0.5 - i as f64));
-            root.draw(&Text::new(row.label.clone(), (px - u(8), py), text(TICK_PX, HPos::Right, VPos::Center)))
-                .map_err(draw_err)?;
-        }
-        return Ok(());
+/// A timeline's rows, top to bottom: their bars and, left of them, their
+/// labels.
+fn draw_timeline(root: &DrawingArea<SVGBackend, Shift>, chart: &mut Chart, panel: &Panel, x: (f64, f64)) -> Result<()> {
+    let n = panel.timeline.len() as f64;
+    for (i, row) in panel.timeline.iter().enumerate() {
+        let (lo, hi) = (n - 1.0 - i as f64 + 0.18, n - i as f64 - 0.18);
+        let bars = row.bars.iter().map(|b| (b.x0, b.x1, b.color));
+        chart.draw_series(spans(bars, x, (lo, hi))).map_err(draw_err)?;
+        let (px, py) = chart.backend_coord(&(x.0, n - 0.5 - i as f64));
+        root.draw(&Text::new(row.label.clone(), (px - u(8), py), text(TICK_PX, HPos::Right, VPos::Center)))
+            .map_err(draw_err)?;
     }
+    Ok(())
+}
 
-    // labels closer than a line of text to one already written are left out
+/// The reference lines within the y range, each labelled in the right
+/// margin; a label closer than a line of text to one already written is
+/// left out.
+fn draw_hlines(
+    root: &DrawingArea<SVGBackend, Shift>,
+    chart: &Chart,
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<()> {
     let mut written: Vec<i32> = vec![];
     for h in panel.hlines.iter().filter(|h| h.y.is_finite() && h.y >= y0 && h.y <= y1) {
         let (a, b) = (chart.backend_coord(&(x0, h.y)), chart.backend_coord(&(x1, h.y)));
@@ -584,27 +664,37 @@ fn draw_panel(
             root.draw(&Text::new(h.label.clone(), (b.0 + u(5), b.1), style)).map_err(draw_err)?;
         }
     }
+    Ok(())
+}
+
+/// The series, each in its finite runs.
+fn draw_lines(chart: &mut Chart, panel: &Panel, y: (f64, f64)) -> Result<()> {
     for s in &panel.series {
         let style = stroke(s.color, s.width);
-        // a NaN breaks the line (no segment joins across it)
-        let mut runs: Vec<Vec<(f64, f64)>> = vec![vec![]];
-        for (&x, &y) in s.x.iter().zip(s.y) {
-            if x.is_finite() && y.is_finite() {
-                runs.last_mut().unwrap().push((x, y.clamp(y0 - (y1 - y0), y1 + (y1 - y0))));
-            } else if !runs.last().unwrap().is_empty() {
-                runs.push(vec![]);
-            }
-        }
-        for run in runs.into_iter().filter(|r| !r.is_empty()) {
-            match s.dash {
-                Dash::Solid => chart.draw_series(LineSeries::new(run, style)).map(|_| ()),
-                Dash::Dashed => chart.draw_series(DashedLineSeries::new(run, u(9), u(5), style)).map(|_| ()),
-                Dash::Dotted => chart.draw_series(DashedLineSeries::new(run, u(2), u(4), style)).map(|_| ()),
+        for run in finite_runs(s, y) {
+            match dashes(s.dash) {
+                None => chart.draw_series(LineSeries::new(run, style)).map(|_| ()),
+                Some((size, gap)) => chart.draw_series(DashedLineSeries::new(run, size, gap, style)).map(|_| ()),
             }
             .map_err(draw_err)?;
         }
     }
     Ok(())
+}
+
+/// The series' points in runs broken by a NaN (no segment joins across
+/// it), clamped to a range's width beyond `[y0, y1]`.
+fn finite_runs(s: &Series, (y0, y1): (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![vec![]];
+    for (&x, &y) in s.x.iter().zip(s.y) {
+        if x.is_finite() && y.is_finite() {
+            runs.last_mut().unwrap().push((x, y.clamp(y0 - (y1 - y0), y1 + (y1 - y0))));
+        } else if !runs.last().unwrap().is_empty() {
+            runs.push(vec![]);
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
 }
 
 /// The system fonts, loaded once, with "DejaVu Sans" as sans-serif when

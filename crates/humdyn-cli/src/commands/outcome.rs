@@ -102,3 +102,8 @@ pub fn lines(checked: &[Checked]) -> String {
     }
     s
 }
+
+/// The outcome for the terminal: whether it is met, then [`lines`].
+pub fn verdict(checked: &[Checked]) -> String {
+    format!("outcome {}:\n{}", if checked.iter().all(|c| c.passed) { "met" } else { "NOT MET" }, lines(checked))
+}

@@ -2,28 +2,29 @@
 //! motion placed on the ground with the supporting foot planted, its
 //! inverse dynamics with the ground reactions estimated, and the results a
 //! person reads — `timeseries.csv`/`.sto`, `summary.json` with the key
-//! figures and the stated outcome checked.
+//! figures and the stated outcome checked, the figures, and the scene with
+//! its report.
 
-use super::outcome;
-use crate::output::{print_stdout, write_set};
+use super::outcome::{self, Checked};
+use crate::output::{print_stdout, sto_text, write_set};
+use crate::report::scene::Scene;
 use anyhow::{Context, Result};
 use humdyn::Table;
 use humdyn::inverse::Filter;
+use humdyn::inverse::Solution;
+use humdyn::inverse::estimate::EstimateSettings;
 use humdyn::inverse::trial::{Ground, HumanFit, human_trial};
-use humdyn::motion::PrescribedMotion;
+use humdyn::model::Model;
+use humdyn::motion::{Planted, PrescribedMotion};
 use humdyn::scenario::Scenario;
-use serde_json::json;
+use serde_json::{Value, json};
 use std::path::Path;
 
 /// The time series of a prescribed run: the configuration, the centre of
 /// mass and momenta, the estimated ground reactions and centres of
 /// pressure per foot (`grf_foot_r_x` ...), contact status, the supporting
 /// foot's lift, joint moments, energies and the supporting leg's height.
-fn timeseries(
-    model: &humdyn::model::Model,
-    planted: &humdyn::motion::Planted,
-    sol: &humdyn::inverse::Solution,
-) -> Result<Table> {
+fn timeseries(model: &Model, planted: &Planted, sol: &Solution) -> Result<Table> {
     let mut labels = vec!["time".to_string()];
     labels.extend(model.q_names());
     let k = &sol.kinetics;
@@ -83,32 +84,57 @@ fn timeseries(
     Ok(t)
 }
 
-/// The table with NaN replaced by 0.
-fn without_nan(t: &Table) -> Table {
-    let mut out = t.clone();
-    for r in &mut out.rows {
-        for x in r.iter_mut() {
-            if x.is_nan() {
-                *x = 0.0;
-            }
-        }
-    }
-    out
-}
-
 /// Runs the prescribed motion of `scenario` and writes its results into
 /// `outdir`.
 pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir: &Path) -> Result<()> {
     let model = &scenario.model;
-    let rate = scenario.settings.rate;
-    let planted = motion.frames(model, rate).context("placing the motion on the ground")?;
+    let planted = motion.frames(model, scenario.settings.rate).context("placing the motion on the ground")?;
+    let sol = inverse_dynamics(model, &planted, source)?;
+    let ts = timeseries(model, &planted, &sol)?;
+    let weight = model.total_mass() * model.gravity().norm();
+    let gait = Gait::of(motion, &planted);
+    let figures = key_figures(&gait, &planted, &sol, &ts, weight);
+    let feet = ["contact_foot_r", "contact_foot_l"].map(String::from);
+    let checked = outcome::check(
+        &ts,
+        figures.as_object().unwrap_or(&serde_json::Map::new()),
+        &scenario.checks,
+        Some(motion.cycles),
+        &outcome::in_flight(&ts, &feet),
+    );
+    let mut files: Vec<(String, Vec<u8>)> = vec![
+        ("timeseries.csv".into(), humdyn::io::sto::to_csv(&ts).into_bytes()),
+        // OpenSim's storage files hold 0 where a centre of pressure is
+        // undefined (the CSV keeps NaN)
+        ("timeseries.sto".into(), sto_text(&ts).into_bytes()),
+    ];
+    // the figures, as SVG and PNG
+    let mut names: Vec<String> = vec![];
+    for f in crate::figures::table_figures(&ts, &crate::figures::Options::standard(&ts.labels, Some(weight)))? {
+        files.extend(f.files()?);
+        names.push(f.name);
+    }
+    let mut summary = summary(scenario, motion, source, ts.rows.len(), figures, &checked);
+    summary["outputs"] =
+        json!(files.iter().map(|(n, _)| n.clone()).chain(["summary.json".to_string()]).collect::<Vec<_>>());
+    summary["figures_written"] = json!(names);
+    files.push(("summary.json".into(), serde_json::to_string_pretty(&summary)?.into_bytes()));
+    files.push(("scene.json".into(), scene(model, &ts)?.to_json().into_bytes()));
+    let borrowed: Vec<(&str, Vec<u8>)> = files.iter().map(|(n, b)| (n.as_str(), b.clone())).collect();
+    write_set(outdir, &borrowed, &[])?;
+    let report = super::view::write(outdir)?;
+    print_stdout(&terminal(model, motion, ts.rows.len(), &gait, outdir, &report, &checked))
+}
+
+/// The inverse dynamics of the planted motion (filtered at 6 Hz), the
+/// ground reactions estimated: the supporting foot carries them (both feet
+/// share them in double support), on a still ground at height 0.
+fn inverse_dynamics(model: &Model, planted: &Planted, source: &str) -> Result<Solution> {
     let table =
         humdyn::inverse::human::human_motion_table(model, &planted.times, &planted.qs).map_err(anyhow::Error::msg)?;
     let fit = HumanFit { hip_offset: nalgebra::Vector3::zeros(), angle_offsets: vec![] };
     let header = vec![format!("humdyn_scenario={source}"), "humdyn_motion=prescribed, feet planted".into()];
-    // the supporting foot carries the ground reaction (both feet share it in
-    // double support), on a still ground at height 0
-    let mut settings = humdyn::inverse::estimate::EstimateSettings::human(model)?;
+    let mut settings = EstimateSettings::human(model)?;
     settings.ground_height = Some(0.0);
     settings.ground_velocity = Some(nalgebra::Vector3::zeros());
     settings.contacts = Some(
@@ -122,8 +148,30 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     let filter = Filter::Butterworth { cutoff: 6.0, order: 2 };
     let (sol, _) = human_trial(model, &fit, &table, Ground::Estimated(Some(settings)), filter, header, None)
         .context("inverse dynamics of the prescribed motion")?;
-    let ts = timeseries(model, &planted, &sol)?;
-    let weight = model.total_mass() * model.gravity().norm();
+    Ok(sol)
+}
+
+/// The gait's own figures: the forward speed (of the root's x over the
+/// motion's duration) and the supporting hip's lowest and highest height.
+struct Gait {
+    speed: f64,
+    hip: (f64, f64),
+}
+
+impl Gait {
+    /// The figures of `motion` planted as `planted`.
+    fn of(motion: &PrescribedMotion, planted: &Planted) -> Self {
+        let h = &planted.support_hip_height;
+        let hip = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        let x0 = planted.qs.first().map_or(0.0, |q| q[0]);
+        let x1 = planted.qs.last().map_or(0.0, |q| q[0]);
+        Self { speed: (x1 - x0) / motion.duration(), hip }
+    }
+}
+
+/// The key figures: the gait's, the peak vertical ground reaction in body
+/// weights (`weight`, N), the supporting foot's lift, the root residuals.
+fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, weight: f64) -> Value {
     let fz: Vec<f64> = ts
         .rows
         .iter()
@@ -132,13 +180,9 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
             i("grf_foot_r_z") + i("grf_foot_l_z")
         })
         .collect();
-    let h = &planted.support_hip_height;
-    let (hlo, hhi) = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-    let x0 = planted.qs.first().map_or(0.0, |q| q[0]);
-    let x1 = planted.qs.last().map_or(0.0, |q| q[0]);
-    let duration = motion.duration();
-    let figures = json!({
-        "forward_speed_m_per_s": (x1 - x0) / duration,
+    let (hlo, hhi) = gait.hip;
+    json!({
+        "forward_speed_m_per_s": gait.speed,
         "support_hip_height_min_m": hlo,
         "support_hip_height_max_m": hhi,
         "support_hip_height_range_m": hhi - hlo,
@@ -146,93 +190,65 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
         "support_foot_max_lift_m": planted.max_support_lift(),
         "root_residual_force_rms_n": sol.residuals.force_rms,
         "root_residual_moment_rms_nm": sol.residuals.moment_rms,
-    });
-    let feet = ["contact_foot_r", "contact_foot_l"].map(String::from);
-    let checked = outcome::check(
-        &ts,
-        figures.as_object().unwrap_or(&serde_json::Map::new()),
-        &scenario.checks,
-        Some(motion.cycles),
-        &outcome::in_flight(&ts, &feet),
-    );
-    let summary = json!({
+    })
+}
+
+/// `summary.json` but its `outputs` and `figures_written`: the scenario,
+/// the motion, `frames`, the key figures and the outcome.
+fn summary(
+    scenario: &Scenario,
+    motion: &PrescribedMotion,
+    source: &str,
+    frames: usize,
+    figures: Value,
+    checked: &[Checked],
+) -> Value {
+    json!({
         "scenario": source,
         "description": scenario.description,
         "expected": scenario.expected,
         "kind": "prescribed motion: inverse dynamics, ground reactions estimated",
-        "model": model.name(),
-        "mass_kg": model.total_mass(),
-        "duration_s": duration,
+        "model": scenario.model.name(),
+        "mass_kg": scenario.model.total_mass(),
+        "duration_s": motion.duration(),
         "cycles": motion.cycles,
         "cycle_s": motion.period(),
-        "frames": ts.rows.len(),
+        "frames": frames,
         "figures": figures,
-        "outcome": outcome::to_json(&checked),
-        "outputs": [],
-    });
-    // the figures, as SVG and PNG
-    let options = crate::figures::Options::standard(&ts.labels, Some(weight));
-    let figures = crate::figures::table_figures(&ts, &options)?;
-    let mut names: Vec<String> = vec![];
-    let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("timeseries.csv".into(), humdyn::io::sto::to_csv(&ts).into_bytes()),
-        // OpenSim's storage files hold 0 where a centre of pressure is
-        // undefined (the CSV keeps NaN)
-        ("timeseries.sto".into(), humdyn::io::sto::to_sto(&without_nan(&ts)).into_bytes()),
-    ];
-    for f in &figures {
-        files.push((format!("{}.svg", f.name), f.svg.clone().into_bytes()));
-        files.push((format!("{}.png", f.name), f.png(1600)?));
-        names.push(f.name.clone());
-    }
-    let mut summary = summary;
-    summary["figures_written"] = json!(names);
-    summary["outputs"] =
-        json!(files.iter().map(|(n, _)| n.clone()).chain(["summary.json".to_string()]).collect::<Vec<_>>());
-    files.push(("summary.json".into(), serde_json::to_string_pretty(&summary)?.into_bytes()));
-    // the scene for the 3D view: the planted frames, the feet's reactions
-    // at their centres of pressure, the centre of mass
-    let column = |n: &str| ts.column(n).unwrap_or_default();
-    let tracks = ["foot_r", "foot_l"]
-        .iter()
-        .map(|foot| {
-            let xyz = |what: &str| -> Vec<[f64; 3]> {
-                let (x, y, z) = (
-                    column(&format!("{what}_{foot}_x")),
-                    column(&format!("{what}_{foot}_y")),
-                    column(&format!("{what}_{foot}_z")),
-                );
-                x.iter().zip(&y).zip(&z).map(|((a, b), c)| [*a, *b, *c]).collect()
-            };
-            crate::report::scene::ForceTrack { name: foot.to_string(), point: xyz("cop"), force: xyz("grf") }
-        })
-        .collect();
-    let com: Vec<[f64; 3]> =
-        column("com_x").iter().zip(column("com_y")).zip(column("com_z")).map(|((a, b), c)| [*a, b, c]).collect();
-    let scene = crate::report::scene::Scene::from_frames(model, &planted.times, &planted.qs, tracks, Some(com))
-        .map_err(anyhow::Error::msg)?;
-    files.push(("scene.json".into(), scene.to_json().into_bytes()));
-    let borrowed: Vec<(&str, Vec<u8>)> = files.iter().map(|(n, b)| (n.as_str(), b.clone())).collect();
-    write_set(outdir, &borrowed, &[])?;
-    let report = super::view::write(outdir)?;
+        "outcome": outcome::to_json(checked),
+    })
+}
+
+/// The scene for the 3D view: the planted frames, the feet's reactions at
+/// their centres of pressure, the centre of mass (the time series' own).
+fn scene(model: &Model, ts: &Table) -> Result<Scene> {
+    Scene::from_recording(model, &ts.labels, &ts.rows, None).map_err(anyhow::Error::msg)
+}
+
+/// What the terminal shows: the motion's figures, what was written into
+/// `outdir`, the report and the outcome.
+fn terminal(
+    model: &Model,
+    motion: &PrescribedMotion,
+    frames: usize,
+    gait: &Gait,
+    outdir: &Path,
+    report: &Path,
+    checked: &[Checked],
+) -> String {
     let mut text = format!(
-        "{}: {} cycle(s) of {:.3} s, {} frames, {:.2} m/s; supporting hip {:.3}–{:.3} m\nwrote {}/timeseries.csv, timeseries.sto, summary.json, the figures, report.html and animation.gltf\n",
+        "{}: {} cycle(s) of {:.3} s, {frames} frames, {:.2} m/s; supporting hip {:.3}–{:.3} m\nwrote {}/timeseries.csv, timeseries.sto, summary.json, the figures, report.html and animation.gltf\n",
         model.name(),
         motion.cycles,
         motion.period(),
-        ts.rows.len(),
-        (x1 - x0) / duration,
-        hlo,
-        hhi,
+        gait.speed,
+        gait.hip.0,
+        gait.hip.1,
         outdir.display()
     );
     text.push_str(&format!("report: {}\n", report.display()));
     if !checked.is_empty() {
-        text.push_str(&format!(
-            "outcome {}:\n{}",
-            if checked.iter().all(|c| c.passed) { "met" } else { "NOT MET" },
-            outcome::lines(&checked)
-        ));
+        text.push_str(&outcome::verdict(checked));
     }
-    print_stdout(&text)
+    text
 }

@@ -4,7 +4,7 @@
 //! and the run's statistics as JSON, whole or not at all.
 
 use super::eval::{StatesFile, to_native};
-use crate::output::write_atomic;
+use crate::output::{sto_text, write_atomic};
 use anyhow::{Context, Result, bail};
 use humdyn::model::Layout;
 use humdyn::model::Model;
@@ -150,13 +150,6 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     let rows: Vec<Vec<f64>> = outcome.recording.rows().map(<[f64]>::to_vec).collect();
     let mut table = humdyn::Table::new("humdyn simulation", outcome.recording.columns().to_vec(), rows.clone());
     table.header = vec![format!("humdyn_scenario={}", args.scenario.display())];
-    for r in &mut table.rows {
-        for x in r.iter_mut() {
-            if x.is_nan() {
-                *x = 0.0;
-            }
-        }
-    }
     let samples = humdyn::Table::new("", outcome.recording.columns().to_vec(), rows.clone());
     let figures = super::key_figures::key_figures(&samples, &outcome.contact_events, env.as_ref(), weight);
     let flight = super::outcome::in_flight(&samples, &super::key_figures::foot_status_columns(env.as_ref()));
@@ -175,17 +168,14 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     // the plots, as SVG and PNG
     let options = crate::figures::Options::standard(samples.labels.as_slice(), Some(weight));
     for f in crate::figures::table_figures(&samples, &options)? {
-        write_atomic(&args.output.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
-        write_atomic(&args.output.join(format!("{}.png", f.name)), &f.png(1600)?)?;
+        for (name, bytes) in f.files()? {
+            write_atomic(&args.output.join(name), &bytes)?;
+        }
     }
-    write_atomic(&args.output.join("timeseries.sto"), humdyn::io::sto::to_sto(&table).as_bytes())?;
+    write_atomic(&args.output.join("timeseries.sto"), sto_text(&table).as_bytes())?;
     write_atomic(&args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
     if !checked.is_empty() {
-        eprint!(
-            "outcome {}:\n{}",
-            if checked.iter().all(|c| c.passed) { "met" } else { "NOT MET" },
-            super::outcome::lines(&checked)
-        );
+        eprint!("{}", super::outcome::verdict(&checked));
     }
     // the 3D view and the report beside the results
     let mut scene = crate::report::scene::Scene::from_recording(&model, outcome.recording.columns(), &rows, None)

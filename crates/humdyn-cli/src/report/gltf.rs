@@ -13,7 +13,7 @@
 //! ball's), times in seconds.
 
 use super::base64;
-use super::scene::{Scene, SceneGeometry};
+use super::scene::{ForceTrack, Scene, SceneBody, SceneGeometry};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde_json::{Value, json};
 
@@ -33,9 +33,7 @@ struct Builder {
 impl Builder {
     /// A buffer view of `bytes`, at an offset aligned to 4.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while !self.bin.len().is_multiple_of(4) {
-            self.bin.push(0);
-        }
+        self.pad();
         let mut v = json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()});
         if let Some(t) = target {
             v["target"] = json!(t);
@@ -43,6 +41,13 @@ impl Builder {
         self.bin.extend_from_slice(bytes);
         self.views.push(v);
         self.views.len() - 1
+    }
+
+    /// Zeros up to a length that is a multiple of 4.
+    fn pad(&mut self) {
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
     }
 
     /// An accessor of `n`-component float elements, with their bounds.
@@ -246,76 +251,149 @@ fn rotation_between(from: &Vector3<f64>, to: &Vector3<f64>) -> [f64; 4] {
     [q.i, q.j, q.k, q.w]
 }
 
+/// The position `[x, y, z]` of a frame's placement `[x, y, z, qw, qx, qy, qz]`.
+fn translation(x: &[f64; 7]) -> [f64; 3] {
+    [x[0], x[1], x[2]]
+}
+
+/// The orientation of a frame's placement, `[x, y, z, w]`.
+fn rotation(x: &[f64; 7]) -> [f64; 4] {
+    xyzw([x[3], x[4], x[5], x[6]])
+}
+
+/// The last `N` values of `v`, or `default` when it is empty.
+fn last<const N: usize>(v: &[f32], default: [f32; N]) -> [f32; N] {
+    if v.is_empty() { default } else { std::array::from_fn(|i| v[v.len() - N + i]) }
+}
+
+/// A mesh's accessors: its positions, normals and indices.
+type Accessors = (usize, usize, usize);
+
+/// The unit meshes that the bodies' nodes scale: the sphere (ellipsoids,
+/// spheres, joint balls and the mass centre), the cube (when a shape is a
+/// box) and the rod (for a skeleton).
+struct Units {
+    sphere: Accessors,
+    cube: Option<Accessors>,
+    rod: Option<Accessors>,
+}
+
+/// The glTF document under way: the buffer and its accessors, the
+/// materials, meshes and nodes (the `world` first), the animation's
+/// samplers and channels.
+#[derive(Default)]
+struct Document {
+    b: Builder,
+    materials: Vec<Value>,
+    meshes: Vec<Value>,
+    nodes: Vec<Value>,
+    samplers: Vec<Value>,
+    channels: Vec<Value>,
+}
+
 /// The glTF 2.0 text of `scene`.
 pub fn write_gltf(scene: &Scene) -> String {
-    let mut b = Builder::default();
-    let mut materials = vec![];
-    let mut meshes = vec![];
-    let mut nodes: Vec<Value> = vec![json!({"name": "world", "children": []})];
-    let add_node = |nodes: &mut Vec<Value>, parent: usize, node: Value| -> usize {
-        nodes.push(node);
-        let k = nodes.len() - 1;
-        if let Some(c) = nodes[parent]["children"].as_array_mut() {
+    let up = Vector3::from(scene.up).try_normalize(1e-12).unwrap_or_else(Vector3::z);
+    let mut doc = Document::world(scene, &up);
+    let units = doc.units(scene);
+    let bodies = doc.bodies(scene, &units);
+    doc.drop_empty_children();
+    doc.ground(scene, &up);
+    let arrows = doc.arrows(scene);
+    let com = doc.com(units.sphere);
+    doc.animate(scene, &bodies, &arrows, com);
+    doc.finish(scene)
+}
+
+impl Document {
+    /// The document with its root node, `world`, turning `up` onto glTF's +Y.
+    fn world(scene: &Scene, up: &Vector3<f64>) -> Self {
+        let mut doc = Self { nodes: vec![json!({"name": "world", "children": []})], ..Self::default() };
+        doc.nodes[0]["rotation"] = json!(rotation_between(up, &Vector3::y()));
+        doc.nodes[0]["extras"] = json!({"generator": "humdyn", "model": scene.model, "up": scene.up});
+        doc
+    }
+
+    /// A node under `parent`; its index.
+    fn node(&mut self, parent: usize, node: Value) -> usize {
+        self.nodes.push(node);
+        let k = self.nodes.len() - 1;
+        if let Some(c) = self.nodes[parent]["children"].as_array_mut() {
             c.push(json!(k));
         }
         k
-    };
-    let up = Vector3::from(scene.up).try_normalize(1e-12).unwrap_or_else(Vector3::z);
-    nodes[0]["rotation"] = json!(rotation_between(&up, &Vector3::y()));
-    nodes[0]["extras"] = json!({"generator": "humdyn", "model": scene.model, "up": scene.up});
+    }
 
-    let (sp, sn, si) = b.mesh(&sphere(16, 24));
-    let uses_box =
-        scene.bodies.iter().any(|b| b.shapes.iter().any(|s| matches!(s.geometry, SceneGeometry::Box { .. })));
-    let cube_acc = uses_box.then(|| b.mesh(&cube()));
-    // a model without shapes is drawn as a skeleton: a ball at each body's
-    // origin, a rod from its parent's
-    let skeleton = scene.bodies.iter().all(|b| b.shapes.is_empty());
-    let rod_acc = skeleton.then(|| b.mesh(&rod()));
-    let primitive = |(p, n, i): (usize, usize, usize), material: usize| json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i, "material": material});
-    let mesh_of = |name: String, acc: (usize, usize, usize), material: usize, meshes: &mut Vec<Value>| -> usize {
-        meshes.push(json!({"name": name, "primitives": [primitive(acc, material)]}));
-        meshes.len() - 1
-    };
-    let mut material_of = |m: Value| -> usize {
-        materials.push(m);
-        materials.len() - 1
-    };
-    let size = {
-        let f = &scene.frames[0];
-        let (lo, hi) =
-            f.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), x| {
-                let p = Vector3::new(x[0], x[1], x[2]);
-                (lo.inf(&p), hi.sup(&p))
-            });
-        (hi - lo).norm().clamp(0.2, 5.0)
-    };
+    /// A material; its index.
+    fn material(&mut self, name: &str, rgb: [f64; 3], roughness: f64) -> usize {
+        self.materials.push(material(name, rgb, roughness));
+        self.materials.len() - 1
+    }
 
-    // the bodies and their shapes
-    let mut body_nodes: Vec<usize> = vec![];
-    for (k, body) in scene.bodies.iter().enumerate() {
-        let mat = material_of(material(&body.name, body.color, 0.6));
-        let first = &scene.frames[0][k];
-        let node = add_node(
-            &mut nodes,
-            0,
-            json!({
-                "name": body.name, "children": [],
-                "translation": [first[0], first[1], first[2]],
-                "rotation": xyzw([first[3], first[4], first[5], first[6]]),
-            }),
-        );
+    /// A mesh of one primitive, `(p, n, i)` in `material`; its index.
+    fn mesh(&mut self, name: String, (p, n, i): Accessors, material: usize) -> usize {
+        let primitive = json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i, "material": material});
+        self.meshes.push(json!({"name": name, "primitives": [primitive]}));
+        self.meshes.len() - 1
+    }
+
+    /// The unit meshes' accessors (the cube and the rod only when used).
+    fn units(&mut self, scene: &Scene) -> Units {
+        let sphere = self.b.mesh(&sphere(16, 24));
+        let uses_box =
+            scene.bodies.iter().any(|b| b.shapes.iter().any(|s| matches!(s.geometry, SceneGeometry::Box { .. })));
+        let cube = uses_box.then(|| self.b.mesh(&cube()));
+        // a model without shapes is drawn as a skeleton: a ball at each
+        // body's origin, a rod from its parent's
+        let skeleton = scene.bodies.iter().all(|b| b.shapes.is_empty());
+        let rod = skeleton.then(|| self.b.mesh(&rod()));
+        Units { sphere, cube, rod }
+    }
+
+    /// The bodies' nodes under `world`, with their shapes (or joint balls
+    /// and rods); their indices, in the scene's order.
+    fn bodies(&mut self, scene: &Scene, units: &Units) -> Vec<usize> {
+        let size = size(scene);
+        let mut nodes: Vec<usize> = vec![];
+        for (k, body) in scene.bodies.iter().enumerate() {
+            let mat = self.material(&body.name, body.color, 0.6);
+            let first = &scene.frames[0][k];
+            let node = self.node(
+                0,
+                json!({
+                    "name": body.name, "children": [],
+                    "translation": translation(first),
+                    "rotation": rotation(first),
+                }),
+            );
+            self.shapes(node, body, mat, units);
+            if body.shapes.is_empty() {
+                let r = 0.018 * size;
+                let mesh = self.mesh(format!("{}_joint", body.name), units.sphere, mat);
+                self.node(node, json!({"name": format!("{}_joint", body.name), "mesh": mesh, "scale": [r, r, r]}));
+            }
+            if let (Some(acc), Some(parent)) = (units.rod, body.parent) {
+                self.rod(scene, (k, parent), nodes[parent], (acc, mat), size);
+            }
+            nodes.push(node);
+        }
+        nodes
+    }
+
+    /// A body's shapes under its `node`: the unit sphere or cube placed in
+    /// the body and scaled to the semi-axes (one mesh of each per body).
+    fn shapes(&mut self, node: usize, body: &SceneBody, mat: usize, units: &Units) {
         let (mut sphere_mesh, mut box_mesh) = (None, None);
         for (j, s) in body.shapes.iter().enumerate() {
-            let mesh = match (s.geometry.clone(), cube_acc) {
+            let mesh = match (s.geometry.clone(), units.cube) {
                 (SceneGeometry::Box { .. }, Some(acc)) => {
-                    *box_mesh.get_or_insert_with(|| mesh_of(format!("{}_box", body.name), acc, mat, &mut meshes))
+                    *box_mesh.get_or_insert_with(|| self.mesh(format!("{}_box", body.name), acc, mat))
                 }
-                _ => *sphere_mesh
-                    .get_or_insert_with(|| mesh_of(format!("{}_ellipsoid", body.name), (sp, sn, si), mat, &mut meshes)),
+                _ => {
+                    *sphere_mesh.get_or_insert_with(|| self.mesh(format!("{}_ellipsoid", body.name), units.sphere, mat))
+                }
             };
-            add_node(
-                &mut nodes,
+            self.node(
                 node,
                 json!({
                     "name": format!("{}_shape{j}", body.name),
@@ -326,49 +404,151 @@ pub fn write_gltf(scene: &Scene) -> String {
                 }),
             );
         }
-        if body.shapes.is_empty() {
-            let r = 0.018 * size;
-            let mesh = mesh_of(format!("{}_joint", body.name), (sp, sn, si), mat, &mut meshes);
-            add_node(
-                &mut nodes,
-                node,
-                json!({"name": format!("{}_joint", body.name), "mesh": mesh, "scale": [r, r, r]}),
-            );
-        }
-        if let (Some(acc), Some(parent)) = (rod_acc, body.parent) {
-            // the rod lies in the parent's frame, from its origin to this
-            // body's (where it is at the first frame)
-            let (x, p) = (&scene.frames[0][k], &scene.frames[0][parent]);
-            let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(p[3], p[4], p[5], p[6]));
-            let d = q.inverse() * (Vector3::new(x[0], x[1], x[2]) - Vector3::new(p[0], p[1], p[2]));
-            if d.norm() > 1e-6 {
-                let r = 0.009 * size;
-                let mesh = mesh_of(format!("{}_rod", body.name), acc, mat, &mut meshes);
-                add_node(
-                    &mut nodes,
-                    body_nodes[parent],
-                    json!({
-                        "name": format!("{}_rod", body.name),
-                        "mesh": mesh,
-                        "rotation": rotation_between(&Vector3::z(), &d.normalize()),
-                        "scale": [r, r, d.norm()],
-                    }),
-                );
-            }
-        }
-        body_nodes.push(node);
     }
-    // glTF nodes with no children carry no empty list
-    for n in nodes.iter_mut().skip(1) {
-        if n["children"].as_array().is_some_and(Vec::is_empty)
-            && let Some(o) = n.as_object_mut()
-        {
-            o.remove("children");
+
+    /// The skeleton's rod of body `k` (the rod's accessors `acc` in the
+    /// body's material `mat`) under its `parent`'s node: in the parent's
+    /// frame, from its origin to the body's (where it is at the first
+    /// frame); none when they coincide.
+    fn rod(
+        &mut self,
+        scene: &Scene,
+        (k, parent): (usize, usize),
+        parent_node: usize,
+        (acc, mat): (Accessors, usize),
+        size: f64,
+    ) {
+        let (x, p) = (&scene.frames[0][k], &scene.frames[0][parent]);
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(p[3], p[4], p[5], p[6]));
+        let d = q.inverse() * (Vector3::from(translation(x)) - Vector3::from(translation(p)));
+        if d.norm() > 1e-6 {
+            let name = &scene.bodies[k].name;
+            let r = 0.009 * size;
+            let mesh = self.mesh(format!("{name}_rod"), acc, mat);
+            self.node(
+                parent_node,
+                json!({
+                    "name": format!("{name}_rod"),
+                    "mesh": mesh,
+                    "rotation": rotation_between(&Vector3::z(), &d.normalize()),
+                    "scale": [r, r, d.norm()],
+                }),
+            );
         }
     }
 
-    // the ground: a square around the motion's footprint
-    let n = Vector3::from(scene.ground.normal).try_normalize(1e-12).unwrap_or(up);
+    /// glTF nodes with no children carry no empty list (the root keeps its).
+    fn drop_empty_children(&mut self) {
+        for n in self.nodes.iter_mut().skip(1) {
+            if n["children"].as_array().is_some_and(Vec::is_empty)
+                && let Some(o) = n.as_object_mut()
+            {
+                o.remove("children");
+            }
+        }
+    }
+
+    /// The ground: a square around the motion's footprint.
+    fn ground(&mut self, scene: &Scene, up: &Vector3<f64>) {
+        let acc = self.b.mesh(&ground(scene, up));
+        let mat = self.material("ground", [0.80, 0.81, 0.82], 0.9);
+        let mesh = self.mesh("ground".into(), acc, mat);
+        self.node(0, json!({"name": "ground", "mesh": mesh}));
+    }
+
+    /// One arrow node per force track (sharing one mesh); their indices.
+    fn arrows(&mut self, scene: &Scene) -> Vec<usize> {
+        if scene.forces.is_empty() {
+            return vec![];
+        }
+        let acc = self.b.mesh(&arrow());
+        let mat = self.material("force", [0.10, 0.62, 0.42], 0.5);
+        let mesh = self.mesh("force_arrow".into(), acc, mat);
+        scene.forces.iter().map(|f| self.node(0, json!({"name": format!("force_{}", f.name), "mesh": mesh}))).collect()
+    }
+
+    /// The mass centre's ball; its node.
+    fn com(&mut self, sphere: Accessors) -> usize {
+        let mat = self.material("mass centre", [0.13, 0.13, 0.15], 0.4);
+        let mesh = self.mesh("com".into(), sphere, mat);
+        self.node(0, json!({"name": "com", "mesh": mesh, "scale": [0.025, 0.025, 0.025]}))
+    }
+
+    /// An animation channel of `output` sampled at the times `input`,
+    /// onto `path` of `node`.
+    fn channel(&mut self, input: usize, output: usize, node: usize, path: &str) {
+        self.samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
+        self.channels.push(json!({"sampler": self.samplers.len() - 1, "target": {"node": node, "path": path}}));
+    }
+
+    /// The animation `motion`: the bodies' placements, the arrows'
+    /// placements and scales, the mass centre's position, at the scene's
+    /// times (from 0, or from the first when it is negative).
+    fn animate(&mut self, scene: &Scene, bodies: &[usize], arrows: &[usize], com: usize) {
+        let t0 = scene.times.first().copied().unwrap_or(0.0).min(0.0);
+        let times: Vec<f32> = scene.times.iter().map(|t| (t - t0) as f32).collect();
+        let input = self.b.floats(&times, 1, None);
+        for (k, &node) in bodies.iter().enumerate() {
+            let tr: Vec<f32> = scene.frames.iter().flat_map(|f| translation(&f[k])).map(|x| x as f32).collect();
+            let rot: Vec<f32> = scene.frames.iter().flat_map(|f| rotation(&f[k])).map(|x| x as f32).collect();
+            let (a, r) = (self.b.floats(&tr, 3, None), self.b.floats(&rot, 4, None));
+            self.channel(input, a, node, "translation");
+            self.channel(input, r, node, "rotation");
+        }
+        let weight = scene.body_weight();
+        for (f, &node) in scene.forces.iter().zip(arrows) {
+            let [tr, rot, sc] = arrow_track(f, weight);
+            let (a, r, s) = (self.b.floats(&tr, 3, None), self.b.floats(&rot, 4, None), self.b.floats(&sc, 3, None));
+            self.channel(input, a, node, "translation");
+            self.channel(input, r, node, "rotation");
+            self.channel(input, s, node, "scale");
+        }
+        let c = self.b.floats(&com_track(scene), 3, None);
+        self.channel(input, c, com, "translation");
+    }
+
+    /// The glTF text: the buffer padded to 4 bytes and embedded, one scene
+    /// of the `world` node, one animation.
+    fn finish(mut self, scene: &Scene) -> String {
+        self.b.pad();
+        let b = &self.b;
+        let gltf = json!({
+            "asset": {"version": "2.0", "generator": concat!("humdyn ", env!("CARGO_PKG_VERSION"))},
+            "scene": 0,
+            "scenes": [{"name": scene.model, "nodes": [0]}],
+            "nodes": self.nodes,
+            "meshes": self.meshes,
+            "materials": self.materials,
+            "accessors": b.accessors,
+            "bufferViews": b.views,
+            "buffers": [{
+                "byteLength": b.bin.len(),
+                "uri": format!("data:application/octet-stream;base64,{}", base64(&b.bin)),
+            }],
+            "animations": [{"name": "motion", "samplers": self.samplers, "channels": self.channels}],
+        });
+        serde_json::to_string(&gltf).unwrap_or_default()
+    }
+}
+
+/// The size of the motion's first frame (the diagonal of the bodies'
+/// origins' box, 0.2 to 5 m), which the skeleton's balls and rods scale
+/// with.
+fn size(scene: &Scene) -> f64 {
+    let f = &scene.frames[0];
+    let (lo, hi) =
+        f.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), x| {
+            let p = Vector3::from(translation(x));
+            (lo.inf(&p), hi.sup(&p))
+        });
+    (hi - lo).norm().clamp(0.2, 5.0)
+}
+
+/// The ground's square, 6 m wide, in the ground plane (normal `up` when it
+/// has none) about the mean of the finite mass-centre positions projected
+/// onto it (its point when there is none).
+fn ground(scene: &Scene, up: &Vector3<f64>) -> Mesh {
+    let n = Vector3::from(scene.ground.normal).try_normalize(1e-12).unwrap_or(*up);
     let p = Vector3::from(scene.ground.point);
     let com_mean = scene
         .com
@@ -386,74 +566,36 @@ pub fn write_gltf(scene: &Scene) -> String {
         ground.vertex([x.x as f32, x.y as f32, x.z as f32], [n.x as f32, n.y as f32, n.z as f32]);
     }
     ground.indices.extend([0, 1, 2, 0, 2, 3]);
-    let gacc = b.mesh(&ground);
-    let gmat = material_of(material("ground", [0.80, 0.81, 0.82], 0.9));
-    let gmesh = mesh_of("ground".into(), gacc, gmat, &mut meshes);
-    add_node(&mut nodes, 0, json!({"name": "ground", "mesh": gmesh}));
+    ground
+}
 
-    // the forces and the mass centre
-    let weight = scene.body_weight();
-    let mut arrow_nodes = vec![];
-    if !scene.forces.is_empty() {
-        let aacc = b.mesh(&arrow());
-        let amat = material_of(material("force", [0.10, 0.62, 0.42], 0.5));
-        let amesh = mesh_of("force_arrow".into(), aacc, amat, &mut meshes);
-        for f in &scene.forces {
-            arrow_nodes.push(add_node(&mut nodes, 0, json!({"name": format!("force_{}", f.name), "mesh": amesh})));
+/// A force arrow's track, per frame: its translation (the point), its
+/// rotation (+z onto the force) and its scale (1 per body weight
+/// `weight`); where there is no force it shrinks to nothing where it last
+/// was.
+fn arrow_track(f: &ForceTrack, weight: f64) -> [Vec<f32>; 3] {
+    let (mut tr, mut rot, mut sc) = (vec![], vec![], vec![]);
+    for (point, force) in f.point.iter().zip(&f.force) {
+        let (pt, fv) = (Vector3::from(*point), Vector3::from(*force));
+        let len = fv.norm() / weight;
+        if pt.iter().all(|x| x.is_finite()) && len.is_finite() && len > 1e-4 {
+            tr.extend(pt.iter().map(|&x| x as f32));
+            rot.extend(rotation_between(&Vector3::z(), &(fv / fv.norm())).map(|x| x as f32));
+            sc.extend([len as f32; 3]);
+        } else {
+            tr.extend(last(&tr, [0.0f32; 3]));
+            rot.extend(last(&rot, [0.0f32, 0.0, 0.0, 1.0]));
+            sc.extend([0.0f32; 3]);
         }
     }
-    let bmat = material_of(material("mass centre", [0.13, 0.13, 0.15], 0.4));
-    let ball_mesh = mesh_of("com".into(), (sp, sn, si), bmat, &mut meshes);
-    let com_node = add_node(&mut nodes, 0, json!({"name": "com", "mesh": ball_mesh, "scale": [0.025, 0.025, 0.025]}));
+    [tr, rot, sc]
+}
 
-    // the animation
-    let t0 = scene.times.first().copied().unwrap_or(0.0).min(0.0);
-    let times: Vec<f32> = scene.times.iter().map(|t| (t - t0) as f32).collect();
-    let input = b.floats(&times, 1, None);
-    let mut samplers = vec![];
-    let mut channels = vec![];
-    let mut channel = |samplers: &mut Vec<Value>, output: usize, node: usize, path: &str| {
-        samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
-        channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": path}}));
-    };
-    for (k, &node) in body_nodes.iter().enumerate() {
-        let tr: Vec<f32> = scene.frames.iter().flat_map(|f| [f[k][0], f[k][1], f[k][2]]).map(|x| x as f32).collect();
-        let rot: Vec<f32> =
-            scene.frames.iter().flat_map(|f| xyzw([f[k][3], f[k][4], f[k][5], f[k][6]])).map(|x| x as f32).collect();
-        let (a, r) = (b.floats(&tr, 3, None), b.floats(&rot, 4, None));
-        channel(&mut samplers, a, node, "translation");
-        channel(&mut samplers, r, node, "rotation");
-    }
-    for (f, &node) in scene.forces.iter().zip(&arrow_nodes) {
-        let (mut tr, mut rot, mut sc) = (vec![], vec![], vec![]);
-        for (point, force) in f.point.iter().zip(&f.force) {
-            let (pt, fv) = (Vector3::from(*point), Vector3::from(*force));
-            let len = fv.norm() / weight;
-            if pt.iter().all(|x| x.is_finite()) && len.is_finite() && len > 1e-4 {
-                tr.extend(pt.iter().map(|&x| x as f32));
-                rot.extend(rotation_between(&Vector3::z(), &(fv / fv.norm())).map(|x| x as f32));
-                sc.extend([len as f32; 3]);
-            } else {
-                // none: the arrow shrinks to nothing where it last was
-                let prev =
-                    if tr.is_empty() { [0.0f32; 3] } else { [tr[tr.len() - 3], tr[tr.len() - 2], tr[tr.len() - 1]] };
-                tr.extend(prev);
-                let prev = if rot.is_empty() {
-                    [0.0f32, 0.0, 0.0, 1.0]
-                } else {
-                    [rot[rot.len() - 4], rot[rot.len() - 3], rot[rot.len() - 2], rot[rot.len() - 1]]
-                };
-                rot.extend(prev);
-                sc.extend([0.0f32; 3]);
-            }
-        }
-        let (a, r, s) = (b.floats(&tr, 3, None), b.floats(&rot, 4, None), b.floats(&sc, 3, None));
-        channel(&mut samplers, a, node, "translation");
-        channel(&mut samplers, r, node, "rotation");
-        channel(&mut samplers, s, node, "scale");
-    }
+/// The mass centre per frame, a frame without a finite one keeping the
+/// last (the origin before the first).
+fn com_track(scene: &Scene) -> Vec<f32> {
     let mut last = [0.0f32; 3];
-    let com: Vec<f32> = scene
+    scene
         .com
         .iter()
         .flat_map(|c| {
@@ -462,27 +604,5 @@ pub fn write_gltf(scene: &Scene) -> String {
             }
             last
         })
-        .collect();
-    let c = b.floats(&com, 3, None);
-    channel(&mut samplers, c, com_node, "translation");
-
-    while !b.bin.len().is_multiple_of(4) {
-        b.bin.push(0);
-    }
-    let gltf = json!({
-        "asset": {"version": "2.0", "generator": concat!("humdyn ", env!("CARGO_PKG_VERSION"))},
-        "scene": 0,
-        "scenes": [{"name": scene.model, "nodes": [0]}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "accessors": b.accessors,
-        "bufferViews": b.views,
-        "buffers": [{
-            "byteLength": b.bin.len(),
-            "uri": format!("data:application/octet-stream;base64,{}", base64(&b.bin)),
-        }],
-        "animations": [{"name": "motion", "samplers": samplers, "channels": channels}],
-    });
-    serde_json::to_string(&gltf).unwrap_or_default()
+        .collect()
 }
