@@ -178,3 +178,11 @@ pub(crate) fn table_out<'py>(py: Python<'py>, t: &humdyn::Table) -> PyResult<(Ve
     let values: Vec<f64> = t.rows.iter().flat_map(|r| r.iter().copied()).collect();
     Ok((t.labels.clone(), matrix_out(py, t.rows.len(), t.labels.len(), values)?))
 }
+
+/// Converted states: `(q, v, a, tau)`, `None` where not given.
+pub(crate) type Converted<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Option<Bound<'py, PyArray1<f64>>>,
+    Option<Bound<'py, PyArray1<f64>>>,
+    Option<Bound<'py, PyArray1<f64>>>,
+);

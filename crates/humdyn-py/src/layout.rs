@@ -3,19 +3,11 @@
 //! free joint's velocity frame, an unbounded revolute joint's two numbers
 //! in Pinocchio), behind the `Model.to_*`/`from_*` methods.
 
-use crate::arrays::{float_array, shape_text, value_error};
+use crate::arrays::{Converted, float_array, shape_text, value_error};
 use crate::model::{Model, Size};
 use numpy::{PyArray1, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-
-/// Converted states: `(q, v, a, tau)`, `None` where not given.
-pub(crate) type Converted<'py> = (
-    Bound<'py, PyArray1<f64>>,
-    Option<Bound<'py, PyArray1<f64>>>,
-    Option<Bound<'py, PyArray1<f64>>>,
-    Option<Bound<'py, PyArray1<f64>>>,
-);
 
 impl Model {
     /// The states in (`to`) or out of `layout`.

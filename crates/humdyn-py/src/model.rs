@@ -4,10 +4,10 @@
 //! (the conversions are in `layout`), TOML and pickling; and the
 //! constructors `human` and `_model_from_toml` (the unpickler).
 
+use crate::arrays::Converted;
 use crate::arrays::{
     self, choice, dmatrix_out, finite, float_array, matrix, rows_of, shape_text, value_error, vector_out,
 };
-use crate::layout::Converted;
 use humdyn::algorithms as alg;
 use humdyn::model::Model as Engine;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
