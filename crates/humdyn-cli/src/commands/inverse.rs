@@ -189,7 +189,7 @@ fn write_outputs(a: &Args, filter: Filter, trial: &Trial, comparison: Option<&(S
         "filter": filter.describe(),
         "grf": match (&a.grf, trial.ground) {
             (Some(g), _) => json!({"file": g.display().to_string(), "kind": "measured", "lowpass_hz": a.grf_cutoff}),
-            (None, GroundKind::Estimated) => json!({"kind": "estimated", "note": "no force plates: ground reactions estimated from the motion (contact from foot height and speed, smooth-step double-support shares)"}),
+            (None, GroundKind::Estimated) => json!({"kind": "estimated", "note": "no force plates: ground reactions estimated from the motion (sole points that carry by their height and speed; each frame one convex share with the centres of pressure in the soles, friction cones and least leg-joint effort)"}),
             _ => json!({"kind": "none", "note": "no force plates: the root residual carries the whole ground reaction"}),
         },
         "residual": {

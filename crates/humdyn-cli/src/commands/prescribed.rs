@@ -137,14 +137,6 @@ fn inverse_dynamics(model: &Model, planted: &Planted, source: &str) -> Result<So
     let mut settings = EstimateSettings::human(model)?;
     settings.ground_height = Some(0.0);
     settings.ground_velocity = Some(nalgebra::Vector3::zeros());
-    settings.contacts = Some(
-        planted
-            .support
-            .iter()
-            .zip(&planted.double_support)
-            .map(|(&s, &both)| vec![both || s == 0, both || s == 1])
-            .collect(),
-    );
     let filter = Filter::Butterworth { cutoff: 6.0, order: 2 };
     let (sol, _) = human_trial(model, &fit, &table, Ground::Estimated(Some(settings)), filter, header, None)
         .context("inverse dynamics of the prescribed motion")?;

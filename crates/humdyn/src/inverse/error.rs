@@ -45,6 +45,14 @@ pub enum InverseError {
     /// An algorithm refused its input.
     #[error(transparent)]
     Model(#[from] crate::Error),
+    /// The ground reactions could not be estimated at a frame.
+    #[error("the ground reaction estimate at t = {t} s found no solution (the solver's status: {status})")]
+    Estimate {
+        /// The frame's time, s.
+        t: f64,
+        /// What the solver said.
+        status: String,
+    },
     /// A generalized force came out infinite or NaN.
     #[error(
         "the generalized force of `{coordinate}` is {value} at t = {t} s: the motion or the loads hold values too large for the dynamics"

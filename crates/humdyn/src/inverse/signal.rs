@@ -40,6 +40,14 @@ pub enum Filter {
 }
 
 impl Filter {
+    /// Its cutoff, Hz (`None` without filtering).
+    pub fn cutoff(&self) -> Option<f64> {
+        match self {
+            Filter::None => None,
+            Filter::Butterworth { cutoff, .. } | Filter::OpenSim { cutoff } => Some(*cutoff),
+        }
+    }
+
     /// A one-line description for output headers.
     pub fn describe(&self) -> String {
         match self {

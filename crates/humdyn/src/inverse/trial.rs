@@ -122,7 +122,12 @@ pub(crate) fn run(
     let diff = differentiate(&times, cols, filter, start, end)?;
     let loads = match (plates, estimate) {
         (Some(p), _) => Some(Loads::new(p.loads, p.table, lookup, ground, p.lowpass)?),
-        (None, Some(e)) => Some(super::estimate::estimate(model, &diff, map, e)?.0),
+        (None, Some(e)) => {
+            // the estimate smoothed to the motion's own bandwidth
+            let mut e = e.clone();
+            e.smoothing = e.smoothing.or(filter.cutoff());
+            Some(super::estimate::estimate(model, &diff, map, &e)?.0)
+        }
         (None, None) => None,
     };
     // the plates must cover the motion (to within one plate sample)
