@@ -56,14 +56,23 @@ fn timeseries(model: &Model, planted: &Planted, sol: &Solution) -> Result<Table>
         .map(|f| extra.iter().filter(|(n, _)| n == "grf_foot_r_z" || n == "grf_foot_l_z").map(|(_, v)| v[f]).sum())
         .collect();
     extra.push(("grf_total_z".into(), total));
-    // a prescribed motion stands on the ground by its lowest point: nothing
-    // penetrates; the supporting foot's lift says how well the motion fits
-    extra.push(("max_penetration".into(), vec![0.0; planted.times.len()]));
+    // the supporting foot rolls on the ground; how deep the swinging foot
+    // reaches below it and how far the two feet of a double support are
+    // off it say how well the motion fits
+    extra.push(("max_penetration".into(), planted.penetration.clone()));
     extra.push(("support_foot_lift".into(), planted.support_lift.clone()));
+    extra.push(("support_foot_pitch".into(), planted.support_pitch.clone()));
     for (n, l) in sol.generalized.labels.iter().enumerate().skip(1) {
         if !l.starts_with("pelvis_") {
             extra.push((l.clone(), sol.generalized.rows.iter().map(|r| r[n]).collect()));
         }
+    }
+    // the root residual (the outside help the motion needs), every joint's
+    // reaction and the chains' coupling wrenches (paper 000 eqs 10–11)
+    let reactions = &sol.reactions;
+    for (n, l) in reactions.labels.iter().enumerate().skip(1) {
+        let name = l.strip_prefix("root_reaction_").map_or_else(|| l.clone(), |ax| format!("root_residual_{ax}"));
+        extra.push((name, reactions.rows.iter().map(|r| r[n]).collect()));
     }
     extra.push(("kinetic_energy".into(), col("kinetic_energy")?));
     extra.push(("potential_energy".into(), col("potential_energy")?));
@@ -93,7 +102,7 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     let ts = timeseries(model, &planted, &sol)?;
     let weight = model.total_mass() * model.gravity().norm();
     let gait = Gait::of(motion, &planted);
-    let figures = key_figures(&gait, &planted, &sol, &ts, weight);
+    let figures = key_figures(&gait, &planted, &sol, &ts, model.total_mass(), weight);
     let feet = ["contact_foot_r", "contact_foot_l"].map(String::from);
     let checked = outcome::check(
         &ts,
@@ -161,28 +170,73 @@ impl Gait {
     }
 }
 
-/// The key figures: the gait's, the peak vertical ground reaction in body
-/// weights (`weight`, N), the supporting foot's lift, the root residuals.
-fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, weight: f64) -> Value {
-    let fz: Vec<f64> = ts
-        .rows
+/// The key figures: the gait's; the ground reactions in body weights
+/// (`weight`, N): the vertical's peak and its least over single support,
+/// the largest horizontal force of a foot; the sagittal moments per kg of
+/// `mass`: each joint's peak over both sides and the largest jump between
+/// two samples, scaled to 5 ms; the supporting foot's lift (over the
+/// motion, and before heel rise: its pitch below twice the sole's flat
+/// part); the root residual's RMS and peak (N and % of the weight; N·m and
+/// N·m/kg).
+fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, mass: f64, weight: f64) -> Value {
+    let column =
+        |n: &str| -> Vec<f64> { ts.index(n).map_or_else(Vec::new, |k| ts.rows.iter().map(|r| r[k]).collect()) };
+    let fz = column("grf_total_z");
+    let peak = |v: &[f64]| v.iter().map(|x| x.abs()).filter(|x| x.is_finite()).fold(0.0, f64::max);
+    let single_min = fz
         .iter()
-        .map(|r| {
-            let i = |n: &str| ts.index(n).map_or(0.0, |k| r[k]);
-            i("grf_foot_r_z") + i("grf_foot_l_z")
-        })
-        .collect();
+        .zip(&planted.double_support)
+        .filter(|(_, both)| !**both)
+        .map(|(f, _)| *f)
+        .fold(f64::INFINITY, f64::min);
+    let fx = peak(&column("grf_foot_r_x")).max(peak(&column("grf_foot_l_x")));
+    let dt = ts.rows.get(1).zip(ts.rows.first()).map_or(f64::NAN, |(b, a)| b[0] - a[0]);
+    let mut moments = serde_json::Map::new();
+    let mut jump = 0.0f64;
+    for (joint, name) in [("ankle", "ankle_{s}_moment"), ("knee", "knee_{s}_moment"), ("hip", "hip_{s}_1x_moment")] {
+        let mut top = 0.0f64;
+        for side in ["r", "l"] {
+            let v = column(&name.replace("{s}", side));
+            top = top.max(peak(&v) / mass);
+            let step = v.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
+            jump = jump.max(step / mass * 0.005 / dt);
+        }
+        moments.insert(format!("{joint}_moment_peak_nm_per_kg"), json!(top));
+    }
+    let before_heel_rise = planted
+        .support_lift
+        .iter()
+        .zip(&planted.support_pitch)
+        .filter(|(_, p)| **p < 2.0 * humdyn::motion::FLAT_WIDTH)
+        .map(|(l, _)| *l)
+        .fold(0.0, f64::max);
     let (hlo, hhi) = gait.hip;
-    json!({
+    let res = &sol.residuals;
+    let mut figures = json!({
         "forward_speed_m_per_s": gait.speed,
         "support_hip_height_min_m": hlo,
         "support_hip_height_max_m": hhi,
         "support_hip_height_range_m": hhi - hlo,
-        "peak_vertical_grf_bw": fz.iter().cloned().fold(0.0, f64::max) / weight,
+        "peak_vertical_grf_bw": peak(&fz) / weight,
+        "single_support_min_vertical_grf_bw": single_min / weight,
+        "foot_horizontal_grf_peak_bw": fx / weight,
+        "sagittal_moment_jump_nm_per_kg_per_5ms": jump,
         "support_foot_max_lift_m": planted.max_support_lift(),
-        "root_residual_force_rms_n": sol.residuals.force_rms,
-        "root_residual_moment_rms_nm": sol.residuals.moment_rms,
-    })
+        "support_foot_lift_before_heel_rise_m": before_heel_rise,
+        "swing_foot_max_penetration_m": planted.penetration.iter().cloned().fold(0.0, f64::max),
+        "root_residual_force_rms_n": res.force_rms,
+        "root_residual_force_peak_n": res.force_peak,
+        "root_residual_force_rms_percent_bw": 100.0 * res.force_rms / weight,
+        "root_residual_force_peak_percent_bw": 100.0 * res.force_peak / weight,
+        "root_residual_moment_rms_nm": res.moment_rms,
+        "root_residual_moment_peak_nm": res.moment_peak,
+        "root_residual_moment_rms_nm_per_kg": res.moment_rms / mass,
+        "root_residual_moment_peak_nm_per_kg": res.moment_peak / mass,
+    });
+    if let Some(f) = figures.as_object_mut() {
+        f.extend(moments);
+    }
+    figures
 }
 
 /// `summary.json` but its `outputs` and `figures_written`: the scenario,

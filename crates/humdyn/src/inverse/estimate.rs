@@ -109,7 +109,7 @@ const C_SIGMA: f64 = 1e3;
 
 /// The least strength a point keeps (its force is then nearly zero, and
 /// the problem stays well posed).
-const S_MIN: f64 = 1e-3;
+const S_MIN: f64 = 1e-2;
 
 /// A foot carrying more than this share of the body weight is in contact.
 const CONTACT_SHARE: f64 = 0.02;
@@ -541,7 +541,8 @@ fn solve_share(
     }
     let mut cones = vec![SupportedConeT::ZeroConeT(6), SupportedConeT::NonnegativeConeT(normals)];
     cones.extend(layout.iter().map(|_| SupportedConeT::SecondOrderConeT(3)));
-    let options = DefaultSettingsBuilder::default().verbose(false).build().expect("valid solver settings");
+    let options =
+        DefaultSettingsBuilder::default().verbose(false).max_iter(1000).build().expect("valid solver settings");
     let mut solver = DefaultSolver::new(&CscMatrix::from(&p), &q, &CscMatrix::from(&rows), &b, &cones, options)
         .map_err(|_| SolverStatus::NumericalError)?;
     solver.solve();

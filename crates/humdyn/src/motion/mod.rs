@@ -63,8 +63,8 @@ pub use gait::{
 };
 pub use keyframes::{KeyFrameMotion, KeyFrames};
 pub use markers::Markers;
-pub use planted::{Planted, plant};
-pub use prescribed::{PrescribedMotion, Source};
+pub use planted::{FLAT_WIDTH, Planted, plant};
+pub use prescribed::{PELVIS_ANGLES, PrescribedMotion, Source};
 pub use skeletal::{Channel, SkeletalJoint, SkeletalMotion};
 pub use spline::{CubicEnd, CubicSpline, QuinticSpline};
 pub use torques::{TableError, TorqueTable};

@@ -1,28 +1,42 @@
 //! A prescribed joint-space motion of the human body placed on the ground:
-//! the supporting foot stays where it touched down (paper 001's walking
-//! step is prescribed this way: joint angles from key frames, "muscle
-//! force does not produce control action", the body carried by the
-//! supporting leg).
+//! the supporting foot rolls on its sole without slipping (paper 001's
+//! walking step is prescribed this way: joint angles from key frames,
+//! "muscle force does not produce control action", the body carried by
+//! the supporting leg).
 //!
-//! At every frame the joint angles and the root's orientation come from
-//! the motion; the root is translated so that
+//! **The sole.** Each foot rolls on a heel–toe rocker ([`Rocker`]): a
+//! smooth convex curve in the foot's sagittal plane, from the heel site to
+//! the toe site, given by its radius of curvature as a function of the
+//! foot's pitch θ (toes down positive),
 //!
-//! - vertically, the lowest sole point of both feet touches the ground (so
-//!   no foot goes below it; where the swing foot reaches lower than the
-//!   supporting one, the latter lifts, and how much is recorded);
-//! - horizontally, the supporting foot's contact point does not slide: its
-//!   contact point is the lowest of its sole points (heel, metatarsals,
-//!   toe), and when it changes (a roll from heel to toe, the other foot
-//!   taking over) the new point is anchored where it is at that frame.
+//! ```text
+//! ρ(θ) = r + A exp(−(θ/w)²),   A = L / (w √π)
+//! ```
 //!
-//! When the support changes, both feet stay on the ground for the double
-//! support (a given duration): the root moves horizontally from where the
+//! with L the heel–toe length, r = [`END_RADIUS`] the rounding of the heel
+//! and of the toe, w = [`FLAT_WIDTH`]. Its contact point for pitch θ is
+//! p(θ) = p(0) + ∫₀^θ ρ(φ) (cos φ, sin φ) dφ (forward, up): the heel for a
+//! foot whose toes point up, the sole's middle when the foot is flat (the
+//! curve sags 2–3 mm there), the toe at heel rise. The contact point moves
+//! continuously along the sole and the curve has a continuous curvature,
+//! so the placed motion has continuous velocities and accelerations.
+//!
+//! **Rolling.** At every frame the joint angles and the root's orientation
+//! come from the motion; the root is translated so that the supporting
+//! foot's contact point lies on the ground (vertically) and on the ground
+//! point where it rolled to (horizontally): without slipping, the ground
+//! point advances along the foot's heading by the sole's arc length
+//! s(θ) = ∫ ρ dθ rolled since the previous frame. The swinging foot plays no
+//! part: where it reaches below the ground, how deep is recorded.
+//!
+//! **Double support.** When the support changes (the motion says when;
+//! where it does not, the foot whose lowest sole point is lower), the new
+//! foot's contact is anchored where it is at that frame and both feet roll
+//! for the double support (a given duration): the root moves from where the
 //! old contact holds it to where the new one does along a smooth step
-//! `3τ² − 2τ³`, so that the motion has no jump.
-//!
-//! The supporting foot is the motion's to say (a gait cycle knows its
-//! stance phases: each leg supports from its heel strike to the other's);
-//! where it does not, the foot whose lowest sole point is lower.
+//! `3τ² − 2τ³`, horizontally and vertically, so that the motion has no
+//! jump. How far each foot's contact point is then from the ground says
+//! how well the motion's two legs agree, and is recorded.
 //!
 //! The height of the supporting leg (seed notes: "the vertical position of
 //! the stance leg's hip joint") is recorded with each frame.
@@ -31,7 +45,14 @@ use super::MotionError;
 use crate::Data;
 use crate::algorithms::forward_kinematics;
 use crate::model::Model;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
+
+/// The rounding radius of the rocker's heel and toe, m.
+const END_RADIUS: f64 = 0.025;
+
+/// The pitch over which the rocker's contact passes from the heel to the
+/// toe (its flat part), rad: 2°.
+pub const FLAT_WIDTH: f64 = 0.035;
 
 /// The frames of a planted motion.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,18 +65,25 @@ pub struct Planted {
     pub support: Vec<usize>,
     /// Height of the supporting leg's hip joint centre above the ground, m.
     pub support_hip_height: Vec<f64>,
-    /// Per frame, how high the supporting foot's lowest sole point is above
-    /// the ground, m: the feet stand on the ground by their lowest point,
-    /// so where the other foot reaches lower the supporting one lifts (0
-    /// in double support).
+    /// Per frame, how far the feet on the ground are above or below it, m: 0
+    /// in single support (the supporting foot's contact point is on the
+    /// ground by construction); in double support the larger height (or
+    /// depth) of the two contact points (the two legs disagreeing).
     pub support_lift: Vec<f64>,
+    /// Per frame, how deep the swinging foot's lowest sole point is below
+    /// the ground, m (0 where it clears it).
+    pub penetration: Vec<f64>,
+    /// Per frame, the supporting foot's pitch, rad (toes down positive):
+    /// negative at heel contact, about 0 while the foot is flat, positive
+    /// from heel rise.
+    pub support_pitch: Vec<f64>,
     /// Per frame, whether both feet are on the ground (the double support
     /// after each change of supporting foot).
     pub double_support: Vec<bool>,
 }
 
 impl Planted {
-    /// The most the supporting foot lifts off the ground over the motion, m.
+    /// The most the feet on the ground are off it over the motion, m.
     pub fn max_support_lift(&self) -> f64 {
         self.support_lift.iter().cloned().fold(0.0, f64::max)
     }
@@ -66,8 +94,9 @@ impl Planted {
 /// bodies) on the ground at `ground` (m, along +z). `joints(t, q)` writes
 /// the joint coordinates and the root's orientation of time `t` into `q`
 /// (the standing pose on entry; the root position it writes is ignored);
-/// `support(t)` says
-/// which foot supports (0 right, 1 left), or `None` to take the lower.
+/// `support(t)` says which foot supports (0 right, 1 left), or `None` to
+/// take the lower; `double_support` (s) is how long both feet roll after
+/// each change of support.
 pub fn plant(
     model: &Model,
     times: &[f64],
@@ -85,33 +114,33 @@ pub fn plant(
         support: vec![],
         support_hip_height: vec![],
         support_lift: vec![],
+        penetration: vec![],
+        support_pitch: vec![],
         double_support: vec![],
     };
     let mut anchors =
-        Anchors { current: None, previous: None, root_xy: Vector3::new(standing[iq], standing[iq + 1], 0.0) };
+        Anchors { current: None, previous: None, root: Vector3::new(standing[iq], standing[iq + 1], 0.0) };
     for &t in times {
         let mut q = standing.clone();
         joints(t, &mut q)?;
-        q[iq..iq + 3].copy_from_slice(&standing[iq..iq + 3]);
-        // sole points relative to the root's standing position
-        q[iq] = 0.0;
-        q[iq + 1] = 0.0;
+        // the feet relative to the root at its standing height, horizontally at 0
+        q[iq..iq + 3].copy_from_slice(&[0.0, 0.0, standing[iq + 2]]);
         forward_kinematics(model, &mut data, &q).map_err(|_| missing("a valid configuration".into()))?;
         let feet = Feet { model, data: &data, sites: &sites };
         let lowest = feet.lowest();
-        let foot = support(t).filter(|&f| f < 2).unwrap_or(if lowest[0].1 <= lowest[1].1 { 0 } else { 1 });
-        anchors.follow(&feet, foot, &lowest, t);
-        let (root, hip_rel, both) = anchors.root(&feet, foot, &lowest, t, ground, double_support);
-        let dz = root.z;
-        q[iq] = root.x;
-        q[iq + 1] = root.y;
-        q[iq + 2] += dz;
-        let hip = hip_rel + dz;
-        out.support_lift.push(if both { 0.0 } else { (lowest[foot].1 + dz - ground).max(0.0) });
+        let foot = support(t).filter(|&f| f < 2).unwrap_or(if lowest[0] <= lowest[1] { 0 } else { 1 });
+        let placed = anchors.place(&feet, foot, t, ground, double_support);
+        q[iq] = placed.root.x;
+        q[iq + 1] = placed.root.y;
+        q[iq + 2] += placed.root.z;
+        let swing_low = (0..2).filter(|k| !placed.on_ground[*k]).map(|k| lowest[k]).fold(f64::INFINITY, f64::min);
+        out.penetration.push((ground - swing_low - placed.root.z).max(0.0));
+        out.support_lift.push(placed.off_ground);
+        out.support_pitch.push(feet.pitch(foot));
         out.qs.push(q);
         out.support.push(foot);
-        out.support_hip_height.push(hip - ground);
-        out.double_support.push(both);
+        out.support_hip_height.push(placed.hip + placed.root.z - ground);
+        out.double_support.push(placed.on_ground[0] && placed.on_ground[1]);
     }
     Ok(out)
 }
@@ -126,6 +155,90 @@ fn missing(what: String) -> MotionError {
     }
 }
 
+/// A foot's heel–toe rocker (the module's equations), in the foot's frame.
+#[derive(Clone, Debug)]
+struct Rocker {
+    /// The foot's forward axis (heel to toe, level in the standing pose).
+    forward: Vector3<f64>,
+    /// The foot's up axis (world up in the standing pose).
+    up: Vector3<f64>,
+    /// The heel's point at the sole's level on the foot's midline, m.
+    heel: Vector3<f64>,
+    /// Heel–toe length L, m.
+    length: f64,
+    /// How far the rocker's middle lies below the sole's level, m (its ends
+    /// are at the level).
+    sag: f64,
+}
+
+impl Rocker {
+    /// The rocker of a foot whose standing orientation is `rot` (world from
+    /// foot), with its heel and toe sites and all its sole sites `sole` at
+    /// those positions in the foot's frame.
+    fn new(rot: &Matrix3<f64>, heel: Vector3<f64>, toe: Vector3<f64>, sole: &[Vector3<f64>]) -> Self {
+        let up = rot.transpose() * Vector3::z();
+        let d = toe - heel;
+        let along = d - up * d.dot(&up);
+        let length = along.norm().max(1e-6);
+        let forward = along / length;
+        let lateral = forward.cross(&up);
+        let mid = sole.iter().fold(Vector3::zeros(), |a, p| a + p) / sole.len().max(1) as f64;
+        let heel = heel + lateral * (mid - heel).dot(&lateral);
+        let mut r = Rocker { forward, up, heel, length, sag: 0.0 };
+        let end = 4.0 * FLAT_WIDTH;
+        r.sag = 0.5 * (r.profile(end)[1] + r.profile(-end)[1]);
+        r
+    }
+
+    /// The radius of curvature ρ(θ), m.
+    fn radius(&self, theta: f64) -> f64 {
+        let a = self.length / (FLAT_WIDTH * std::f64::consts::PI.sqrt());
+        END_RADIUS + a * (-(theta / FLAT_WIDTH).powi(2)).exp()
+    }
+
+    /// ∫₀^θ ρ(φ) (cos φ, sin φ, 1) dφ: the contact point's travel forward
+    /// and up in the foot's frame, and the arc length rolled (composite
+    /// Simpson over the flat part, closed form for the ends' constant r).
+    fn profile(&self, theta: f64) -> [f64; 3] {
+        let r = END_RADIUS;
+        let mut out = [r * theta.sin(), r * (1.0 - theta.cos()), r * theta];
+        let b = theta.clamp(-6.0 * FLAT_WIDTH, 6.0 * FLAT_WIDTH);
+        let n = 48;
+        let h = b / n as f64;
+        for k in 0..=n {
+            let phi = k as f64 * h;
+            let w = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            let g = (self.radius(phi) - r) * w * h / 3.0;
+            out[0] += g * phi.cos();
+            out[1] += g * phi.sin();
+            out[2] += g;
+        }
+        out
+    }
+
+    /// The contact point for pitch `theta` (rad, toes down positive), in
+    /// the foot's frame, and the arc length s(θ) from the flat pose, m.
+    fn contact(&self, theta: f64) -> (Vector3<f64>, f64) {
+        let [u, h, s] = self.profile(theta);
+        (self.heel + self.forward * (0.5 * self.length + u) + self.up * (h - self.sag), s)
+    }
+
+    /// The pitch of a foot of orientation `rot` (world from foot), rad, and
+    /// its heading (the forward axis on the ground, unit).
+    fn pitch(&self, rot: &Matrix3<f64>) -> (f64, Vector3<f64>) {
+        let f = rot * self.forward;
+        let level = (f.x * f.x + f.y * f.y).sqrt();
+        let heading = if level > 1e-9 { Vector3::new(f.x / level, f.y / level, 0.0) } else { Vector3::x() };
+        ((-f.z).atan2(level), heading)
+    }
+}
+
 /// What of the human model the placing reads.
 struct Sites {
     /// The standing pose.
@@ -135,30 +248,51 @@ struct Sites {
     /// Each foot's sole sites (right, left; heel, metatarsals, toe), frame
     /// indices.
     soles: [Vec<usize>; 2],
+    /// Each foot's body (right, left).
+    feet: [usize; 2],
+    /// Each foot's rocker.
+    rockers: [Rocker; 2],
     /// Each leg's thigh body (right, left), whose origin is the hip joint
     /// centre.
     hips: [usize; 2],
 }
 
 impl Sites {
-    /// The standing pose, root, sole sites and thighs of `model`.
+    /// The standing pose, root, sole sites, feet, rockers and thighs of
+    /// `model`.
     fn find(model: &Model) -> Result<Self, MotionError> {
         let standing = model.pose("standing").ok_or_else(|| missing("the standing pose".into()))?.to_vec();
         let root = model.joint_index("root").ok_or_else(|| missing("the root joint".into()))?;
         let iq = model.idx_q(root);
+        let mut data = model.data();
+        forward_kinematics(model, &mut data, &standing).map_err(|_| missing("a valid standing pose".into()))?;
         let mut soles = [vec![], vec![]];
-        let mut hips = [0; 2];
+        let (mut feet, mut hips) = ([0; 2], [0; 2]);
+        let mut rockers = vec![];
         for (k, s) in ["r", "l"].iter().enumerate() {
+            feet[k] = model.body_index(&format!("foot_{s}")).ok_or_else(|| missing(format!("body foot_{s}")))?;
+            let mut local = vec![];
             for p in ["heel", "met1", "met5", "toe"] {
-                soles[k].push(model.frame_index(&format!("{p}_{s}")).ok_or_else(|| missing(format!("site {p}_{s}")))?);
+                let f = model.frame_index(&format!("{p}_{s}")).ok_or_else(|| missing(format!("site {p}_{s}")))?;
+                let fr = &model.frames()[f];
+                if fr.body != feet[k] {
+                    return Err(missing(format!("site {p}_{s} on foot_{s}")));
+                }
+                soles[k].push(f);
+                local.push(fr.placement.trans);
             }
+            // the rocker ends at the metatarsal heads, where a foot rolls after
+            // heel rise (the toes, not a segment of their own, bend there)
+            let mtp = (local[1] + local[2]) * 0.5;
+            rockers.push(Rocker::new(&data.placement(feet[k]).rot, local[0], mtp, &local));
             hips[k] = model.body_index(&format!("thigh_{s}")).ok_or_else(|| missing(format!("body thigh_{s}")))?;
         }
-        Ok(Sites { standing, iq, soles, hips })
+        let rockers = [rockers[0].clone(), rockers[1].clone()];
+        Ok(Sites { standing, iq, soles, feet, rockers, hips })
     }
 }
 
-/// The feet of one frame, relative to the root's standing position (the
+/// The feet of one frame, relative to the root horizontally at 0 (the
 /// kinematics in `data`).
 struct Feet<'a> {
     model: &'a Model,
@@ -167,112 +301,138 @@ struct Feet<'a> {
 }
 
 impl Feet<'_> {
-    /// The world position of sole site `site` of foot `foot`.
-    fn sole(&self, foot: usize, site: usize) -> Vector3<f64> {
-        let fr = &self.model.frames()[self.sites.soles[foot][site]];
-        (self.data.placement(fr.body) * &fr.placement).trans
-    }
-
     /// The height of foot `foot`'s hip joint centre.
     fn hip(&self, foot: usize) -> f64 {
         self.data.placement(self.sites.hips[foot]).trans.z
     }
 
-    /// Each foot's lowest sole site and its height.
-    fn lowest(&self) -> [(usize, f64); 2] {
-        let mut lowest = [(0usize, f64::INFINITY); 2];
+    /// Each foot's lowest sole site's height.
+    fn lowest(&self) -> [f64; 2] {
+        let mut lowest = [f64::INFINITY; 2];
         for (k, low) in lowest.iter_mut().enumerate() {
-            for j in 0..self.sites.soles[k].len() {
-                let z = self.sole(k, j).z;
-                if z < low.1 {
-                    *low = (j, z);
-                }
+            for &f in &self.sites.soles[k] {
+                let fr = &self.model.frames()[f];
+                *low = low.min((self.data.placement(fr.body) * &fr.placement).trans.z);
             }
         }
         lowest
     }
+
+    /// Foot `foot`'s pitch (rad), heading, rocker contact point (world,
+    /// relative to the root horizontally at 0) and arc length.
+    fn contact(&self, foot: usize) -> (f64, Vector3<f64>, Vector3<f64>, f64) {
+        let x = self.data.placement(self.sites.feet[foot]);
+        let rocker = &self.sites.rockers[foot];
+        let (theta, heading) = rocker.pitch(&x.rot);
+        let (p, s) = rocker.contact(theta);
+        (theta, heading, x.act_point(&p), s)
+    }
+
+    /// Foot `foot`'s pitch, rad.
+    fn pitch(&self, foot: usize) -> f64 {
+        self.contact(foot).0
+    }
 }
 
-/// The supporting foot's anchored contact as the frames go by.
+/// A foot rolling on the ground: the ground point its contact touches and
+/// the arc length it had rolled to there.
+#[derive(Clone, Copy, Debug)]
+struct Roll {
+    /// The foot (0 right, 1 left).
+    foot: usize,
+    /// The ground point under the contact (z unused).
+    ground: Vector3<f64>,
+    /// The arc length s(θ) at that frame, m.
+    arc: f64,
+}
+
+impl Roll {
+    /// The root's position this foot demands (horizontally where it rolled
+    /// to, vertically its contact on the ground at `ground`), after
+    /// rolling to this frame; `root_xy` unused.
+    fn demand(&mut self, feet: &Feet, ground: f64) -> Vector3<f64> {
+        let (_, heading, c, s) = feet.contact(self.foot);
+        self.ground += heading * (s - self.arc);
+        self.arc = s;
+        Vector3::new(self.ground.x - c.x, self.ground.y - c.y, ground - c.z)
+    }
+
+    /// A foot's roll anchored where its contact is with the root at `root`.
+    fn anchored(feet: &Feet, foot: usize, root: &Vector3<f64>) -> Self {
+        let (_, _, c, s) = feet.contact(foot);
+        Roll { foot, ground: Vector3::new(root.x + c.x, root.y + c.y, 0.0), arc: s }
+    }
+}
+
+/// One frame placed: the root's translation (horizontally absolute,
+/// vertically from its standing height), the supporting hip's height
+/// relative to it, which feet are on the ground and how far off it the
+/// worse of them is.
+struct Placed {
+    root: Vector3<f64>,
+    hip: f64,
+    on_ground: [bool; 2],
+    off_ground: f64,
+}
+
+/// The rolling contacts as the frames go by.
 struct Anchors {
-    /// The contact: (foot, sole site) and its world position.
-    current: Option<((usize, usize), Vector3<f64>)>,
+    /// The supporting foot's roll.
+    current: Option<Roll>,
     /// The one before it while the double support lasts, with the time the
     /// new one took over.
-    previous: Option<((usize, usize), Vector3<f64>, f64)>,
-    /// The root's horizontal position.
-    root_xy: Vector3<f64>,
+    previous: Option<(Roll, f64)>,
+    /// The root's last translation.
+    root: Vector3<f64>,
 }
 
 impl Anchors {
-    /// Follows the contact of supporting foot `foot` at its lowest sole
-    /// site at time `t`: the same contact holds the root where it is
-    /// anchored; a new one is anchored where it is now (the old one kept
-    /// for the double support when the other foot takes over).
-    fn follow(&mut self, feet: &Feet, foot: usize, lowest: &[(usize, f64); 2], t: f64) {
-        let site = lowest[foot].0;
-        let rel = feet.sole(foot, site);
-        let root_xy = self.root_xy;
-        let here = Vector3::new(root_xy.x + rel.x, root_xy.y + rel.y, 0.0);
+    /// Places the frame at time `t` with foot `foot` supporting: its roll
+    /// holds the root, or during the double support (`double_support` s)
+    /// the root moves from where the old roll holds it to where the new one
+    /// does along a smooth step, the hip passing from the old leg's to the
+    /// new one's.
+    fn place(&mut self, feet: &Feet, foot: usize, t: f64, ground: f64, double_support: f64) -> Placed {
         match self.current {
-            Some((key, a)) if key == (foot, site) => {
-                self.root_xy = Vector3::new(a.x - rel.x, a.y - rel.y, 0.0);
-            }
-            Some((key, a)) if key.0 != foot => {
-                // the other foot takes over: the old contact stays while the
-                // double support lasts
-                self.previous = Some((key, a, t));
-                self.current = Some(((foot, site), here));
-            }
             None => {
                 // the first frame: the other foot is on the ground too, as
                 // if it had just handed over the support
-                self.current = Some(((foot, site), here));
-                let other = 1 - foot;
-                let r = feet.sole(other, lowest[other].0);
-                self.previous =
-                    Some(((other, lowest[other].0), Vector3::new(root_xy.x + r.x, root_xy.y + r.y, 0.0), t));
+                self.current = Some(Roll::anchored(feet, foot, &self.root));
+                self.previous = Some((Roll::anchored(feet, 1 - foot, &self.root), t));
             }
-            _ => {
-                // a new contact point: anchored where it is now
-                self.current = Some(((foot, site), here));
+            Some(mut old) if old.foot != foot => {
+                // the other foot takes over where the old one holds the root
+                let root = old.demand(feet, ground);
+                self.current = Some(Roll::anchored(feet, foot, &root));
+                self.previous = Some((old, t));
             }
+            _ => {}
         }
-    }
-
-    /// The root's position at time `t`, the supporting hip's height above
-    /// it, and whether both feet are on the ground: vertically, the lowest
-    /// sole point of both feet on the ground (a continuous height, no foot
-    /// below it); horizontally where the contact holds it, or during the
-    /// double support (`double_support` s) moving from where the old
-    /// contact holds it to where the new one does along a smooth step,
-    /// the hip passing from the old leg's to the new one's.
-    fn root(
-        &mut self,
-        feet: &Feet,
-        foot: usize,
-        lowest: &[(usize, f64); 2],
-        t: f64,
-        ground: f64,
-        double_support: f64,
-    ) -> (Vector3<f64>, f64, bool) {
-        let mut root = Vector3::new(self.root_xy.x, self.root_xy.y, ground - lowest[0].1.min(lowest[1].1));
-        let mut both = false;
-        let mut hip_rel = feet.hip(foot);
-        let z = root.z;
-        if let Some(((old_foot, old_site), a, t0)) = self.previous {
+        let mut on_ground = [false; 2];
+        on_ground[foot] = true;
+        let mut roll = self.current.take().unwrap_or_else(|| Roll::anchored(feet, foot, &self.root));
+        let mut root = roll.demand(feet, ground);
+        self.current = Some(roll);
+        let mut hip = feet.hip(foot);
+        let mut off_ground = 0.0;
+        if let Some((mut old, t0)) = self.previous {
             let tau = if double_support > 0.0 { (t - t0) / double_support } else { 1.0 };
             if tau < 1.0 {
-                let r_old = feet.sole(old_foot, old_site);
-                let old = Vector3::new(a.x - r_old.x, a.y - r_old.y, z);
+                let from = old.demand(feet, ground);
                 let s = tau * tau * (3.0 - 2.0 * tau);
-                root = old * (1.0 - s) + root * s;
-                hip_rel = feet.hip(old_foot) * (1.0 - s) + hip_rel * s;
-                both = true;
+                let new = root;
+                root = from * (1.0 - s) + new * s;
+                hip = feet.hip(old.foot) * (1.0 - s) + hip * s;
+                on_ground[old.foot] = true;
+                // each contact's height above (or depth below) the ground
+                // once blended
+                off_ground = (root.z - from.z).abs().max((root.z - new.z).abs());
+                self.previous = Some((old, t0));
             } else {
                 self.previous = None;
             }
         }
-        (root, hip_rel, both)
+        self.root = root;
+        Placed { root, hip, on_ground, off_ground }
     }
 }

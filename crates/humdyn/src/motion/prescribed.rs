@@ -1,11 +1,24 @@
 //! A prescribed motion of the human body for a scenario: joint angles from
-//! the gait pattern or from key frames of the model's own coordinates, a
-//! pelvis tilt, which leg supports when, and how many cycles — turned into
-//! planted frames ([`super::planted`]).
+//! the gait pattern or from key frames of the model's own coordinates and
+//! of the pelvis's angles ([`PELVIS_ANGLES`]), a constant pelvis tilt,
+//! which leg supports when, and how many cycles — turned into planted
+//! frames ([`super::planted`]).
+//!
+//! **The pelvis's angles** turn the root from its standing orientation
+//! about the world's axes (x forward, y left, z up), as a gait lab reports
+//! them for the right side: `R = R_z(rotation) R_x(−obliquity)
+//! R_y(tilt) R_standing`, tilt anterior positive (the top forward),
+//! obliquity with the right side up positive, rotation with the right side
+//! forward positive. On the rigid-spine body the trunk turns with the
+//! pelvis.
 
 use super::{GaitPattern, KeyFrameMotion, MotionError, Planted, plant};
 use crate::model::Model;
 use nalgebra::{UnitQuaternion, Vector3};
+
+/// The pelvis's angles key frames may give besides the model's
+/// coordinates (the module notes).
+pub const PELVIS_ANGLES: [&str; 3] = ["pelvis_tilt", "pelvis_obliquity", "pelvis_rotation"];
 
 /// Where the joint angles come from.
 #[derive(Clone, Debug)]
@@ -13,7 +26,8 @@ pub enum Source {
     /// The parametric gait pattern (hips, knees, ankles).
     Gait(Box<GaitPattern>),
     /// Key frames of model coordinates: the motion and the q index of each
-    /// of its columns.
+    /// of its columns, or `nq + k` for the pelvis angle
+    /// [`PELVIS_ANGLES`]`[k]` (rad).
     KeyFrames(KeyFrameMotion, Vec<usize>),
 }
 
@@ -71,11 +85,13 @@ impl PrescribedMotion {
         let mut buf = vec![0.0; 6];
         let (mut vd, mut ad) = (vec![0.0; 6], vec![0.0; 6]);
         let mut kq = vec![];
+        let nq = model.nq();
         plant(
             model,
             &times,
             0.0,
             |t, q| {
+                let mut pelvis = [0.0; 3];
                 match &self.source {
                     Source::Gait(g) => {
                         let legs = legs.as_ref().ok_or(MotionError::OutOfRange {
@@ -97,7 +113,10 @@ impl PrescribedMotion {
                         let period = m.duration();
                         m.eval(m.start_time() + t.rem_euclid(period), &mut kq, &mut v, &mut a)?;
                         for (&i, &x) in index.iter().zip(&kq) {
-                            q[i] = x;
+                            match pelvis.get_mut(i.wrapping_sub(nq)) {
+                                Some(angle) => *angle = x,
+                                None => q[i] = x,
+                            }
                         }
                     }
                 }
@@ -108,7 +127,13 @@ impl PrescribedMotion {
                         q[r + 5],
                         q[r + 6],
                     ));
-                    let turned = tilt * base;
+                    let [tilt_t, obliquity, rotation] = pelvis;
+                    let about = |axis: nalgebra::Unit<Vector3<f64>>, a: f64| UnitQuaternion::from_axis_angle(&axis, a);
+                    let turned = about(Vector3::z_axis(), rotation)
+                        * about(Vector3::x_axis(), -obliquity)
+                        * about(Vector3::y_axis(), tilt_t)
+                        * tilt
+                        * base;
                     q[r + 3..r + 7].copy_from_slice(&[turned.w, turned.i, turned.j, turned.k]);
                 }
                 Ok(())

@@ -14,7 +14,7 @@ use crate::human::{HumanError, HumanOptions, human};
 use crate::io::load::load_model;
 use crate::io::torques::read_torques;
 use crate::model::{JointType, Model, QUATERNION_TOLERANCE, check_finite};
-use crate::motion::{GaitParameters, GaitPattern, KeyFrameMotion, KeyFrames, PrescribedMotion, Source};
+use crate::motion::{GaitParameters, GaitPattern, KeyFrameMotion, KeyFrames, PELVIS_ANGLES, PrescribedMotion, Source};
 use crate::sim::{
     Actuation, Formulation, JointForces, Reference, Residuals, Settings, SimError, Tracking, TrackingLaw,
 };
@@ -246,9 +246,10 @@ fn set_named(x: &mut [f64], names: &[String], values: &BTreeMap<String, f64>, ke
     Ok(())
 }
 
-/// The key frames of `coordinates` (model coordinate names, one value per
-/// time) at `times`, as a smooth motion, with each column's configuration
-/// index: periodic with `period` (times within `[0, period)`, the first
+/// The key frames of `coordinates` (model coordinate names, or the names
+/// of `extra`, one value per time) at `times`, as a smooth motion, with
+/// each column's configuration index (`nq + k` for `extra[k]`, an angle in
+/// `degrees` if they are): periodic with `period` (times within `[0, period)`, the first
 /// frame repeating at `period`), else holding its ends. `degrees` scales
 /// the rotational coordinates (not translations). Errors name `key`.
 fn key_frames(
@@ -258,6 +259,7 @@ fn key_frames(
     period: Option<f64>,
     degrees: bool,
     coordinates: &BTreeMap<String, Vec<f64>>,
+    extra: &[&str],
 ) -> Result<(KeyFrameMotion, Vec<usize>), SpecError> {
     if let Some(p) = period {
         if !(p.is_finite() && p > 0.0) {
@@ -272,10 +274,15 @@ fn key_frames(
     let mut index = vec![];
     let mut scale = vec![];
     for (name, values) in coordinates {
-        let Some(i) = q_names.iter().position(|n| n == name) else {
+        let Some(i) = q_names
+            .iter()
+            .position(|n| n == name)
+            .or_else(|| extra.iter().position(|n| n == name).map(|k| q_names.len() + k))
+        else {
+            let also = extra.iter().map(|e| format!(", {e}")).collect::<String>();
             return Err(bad(
                 &format!("{key}.coordinates"),
-                format!("\"{name}\" is not a coordinate of the model (e.g. hip_r_1x, knee_r, ankle_r)"),
+                format!("\"{name}\" is not a coordinate of the model (e.g. hip_r_1x, knee_r, ankle_r{also})"),
             ));
         };
         if values.len() != times.len() {
@@ -284,11 +291,13 @@ fn key_frames(
                 format!("\"{name}\" has {} values for {} times", values.len(), times.len()),
             ));
         }
-        let body = model.body_of_q(i).unwrap_or(1);
-        let translation = match model.joint(body).kind() {
-            JointType::Prismatic { .. } => true,
-            JointType::Free | JointType::Spring6 => i - model.idx_q(body) < 3,
-            _ => false,
+        let translation = i < q_names.len() && {
+            let body = model.body_of_q(i).unwrap_or(1);
+            match model.joint(body).kind() {
+                JointType::Prismatic { .. } => true,
+                JointType::Free | JointType::Spring6 => i - model.idx_q(body) < 3,
+                _ => false,
+            }
         };
         names.push(name.clone());
         index.push(i);
@@ -343,7 +352,8 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<Tracking, Sp
     let reference = match &a.reference {
         None => Reference::hold(q0.to_vec()),
         Some(r) => {
-            let (motion, _) = key_frames(model, "actuation.reference", &r.times, r.period, r.degrees, &r.coordinates)?;
+            let (motion, _) =
+                key_frames(model, "actuation.reference", &r.times, r.period, r.degrees, &r.coordinates, &[])?;
             let advance: Vec<(String, f64)> = r.advance.iter().map(|(k, v)| (k.clone(), *v)).collect();
             Reference::new(model, q0.to_vec(), motion, &advance)
                 .map_err(|e| bad("actuation.reference", e.to_string()))?
@@ -395,8 +405,15 @@ fn prescribed(model: &Model, m: &MotionSpec) -> Result<PrescribedMotion, SpecErr
             Source::Gait(Box::new(GaitPattern::new(&p).map_err(|e| bad("motion.gait", e.to_string()))?))
         }
         (None, Some(k)) => {
-            let (motion, index) =
-                key_frames(model, "motion.keyframes", &k.times, Some(k.period), k.degrees, &k.coordinates)?;
+            let (motion, index) = key_frames(
+                model,
+                "motion.keyframes",
+                &k.times,
+                Some(k.period),
+                k.degrees,
+                &k.coordinates,
+                &PELVIS_ANGLES,
+            )?;
             Source::KeyFrames(motion, index)
         }
         _ => return Err(bad("motion", "give either `gait` or `keyframes`")),
