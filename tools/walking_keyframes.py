@@ -31,7 +31,9 @@ thighs keep the trial's angles in the world.
 The square-dance step (paper 001's case) is that gait modified as the paper
 describes the step: a straighter stance knee (its flexion over the stance,
 0-60 % of the cycle, halved) and less push-off (the ankle's plantarflexion
-beyond neutral over 40-75 % halved), all else kept.
+beyond neutral over 40-75 % halved), all else kept but the ankle, which
+gives up as much dorsiflexion in stance as the knee gives up flexion, so
+that the stance foot keeps its angle to the ground.
 """
 import json
 import pathlib
@@ -113,7 +115,11 @@ def main():
     tilt = 0.5 * (pitch_r + shifted(pitch_l))
     if WHICH == "square-dance":
         stance = np.clip(np.sin(np.pi * np.clip(PHASES / 0.6, 0.0, 1.0)), 0.0, 1.0) ** 2
-        mean_leg["knee"] = mean_leg["knee"] * (1.0 - 0.5 * stance)
+        straighter = 0.5 * stance * mean_leg["knee"]
+        mean_leg["knee"] = mean_leg["knee"] - straighter
+        # the ankle gives up as much dorsiflexion, so that the foot keeps
+        # its angle to the ground (shank = thigh - knee, foot = shank + ankle)
+        mean_leg["ankle"] = mean_leg["ankle"] - straighter
         push = np.where((PHASES > 0.4) & (PHASES < 0.75), np.sin(np.pi * (PHASES - 0.4) / 0.35) ** 2, 0.0)
         pf = np.minimum(mean_leg["ankle"], 0.0)
         mean_leg["ankle"] = mean_leg["ankle"] - 0.5 * pf * push

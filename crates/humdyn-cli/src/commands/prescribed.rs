@@ -97,8 +97,16 @@ fn timeseries(model: &Model, planted: &Planted, sol: &Solution) -> Result<Table>
 /// `outdir`.
 pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir: &Path) -> Result<()> {
     let model = &scenario.model;
-    let planted = motion.frames(model, scenario.settings.rate).context("placing the motion on the ground")?;
-    let sol = inverse_dynamics(model, &planted, source)?;
+    // one cycle's lead-in and lead-out keep the filter's ends off the
+    // motion's own frames
+    let padded = motion.frames(model, scenario.settings.rate, 1).context("placing the motion on the ground")?;
+    let all = inverse_dynamics(model, &padded, source)?;
+    let eps = 1e-9 * motion.duration().max(1.0);
+    let own = |t: &f64| (-eps..=motion.duration() + eps).contains(t);
+    let first = padded.times.iter().position(own).unwrap_or(0);
+    let last = padded.times.iter().rposition(own).map_or(padded.times.len(), |k| k + 1);
+    let planted = padded.crop(first..last);
+    let sol = all.crop(first..last);
     let ts = timeseries(model, &planted, &sol)?;
     let weight = model.total_mass() * model.gravity().norm();
     let gait = Gait::of(motion, &planted);

@@ -52,6 +52,45 @@ pub struct Solution {
     pub residuals: Residuals,
 }
 
+impl Solution {
+    /// The frames `range` only (rows of every table). The residual's
+    /// figures are recomputed over them from the root's reaction columns
+    /// (`root_reaction_fx..mz`, the free root's residual wrench); a model
+    /// without them keeps the whole run's.
+    pub fn crop(&self, range: std::ops::Range<usize>) -> Solution {
+        let cut = |t: &Table| {
+            let r = range.start.min(t.rows.len())..range.end.min(t.rows.len());
+            let mut c = t.clone();
+            c.rows = t.rows[r].to_vec();
+            c
+        };
+        let reactions = cut(&self.reactions);
+        let mut residuals = self.residuals.clone();
+        let col = |n: &str| reactions.index(n);
+        let force = ["fx", "fy", "fz"].map(|a| col(&format!("root_reaction_{a}")));
+        let moment = ["mx", "my", "mz"].map(|a| col(&format!("root_reaction_{a}")));
+        if let (Some(f), Some(m)) =
+            (force.iter().copied().collect::<Option<Vec<_>>>(), moment.iter().copied().collect::<Option<Vec<_>>>())
+        {
+            let norm = |row: &[f64], k: &[usize]| k.iter().map(|&i| row[i] * row[i]).sum::<f64>().sqrt();
+            let n = reactions.rows.len().max(1) as f64;
+            let fs: Vec<f64> = reactions.rows.iter().map(|r| norm(r, &f)).collect();
+            let ms: Vec<f64> = reactions.rows.iter().map(|r| norm(r, &m)).collect();
+            residuals.force_rms = (fs.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+            residuals.force_peak = fs.iter().cloned().fold(0.0, f64::max);
+            residuals.moment_rms = (ms.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+            residuals.moment_peak = ms.iter().cloned().fold(0.0, f64::max);
+        }
+        Solution {
+            generalized: cut(&self.generalized),
+            kinematics: cut(&self.kinematics),
+            reactions,
+            kinetics: cut(&self.kinetics),
+            residuals,
+        }
+    }
+}
+
 /// What [`solve`] needs.
 pub struct Problem<'a> {
     /// The model.

@@ -14,7 +14,11 @@
 //! - `gait`: a walking cycle of hip, knee and ankle angles from speed,
 //!   cadence and step length;
 //! - `planted`: a joint-space motion of the human body placed on the
-//!   ground with its supporting foot planted;
+//!   ground, its supporting foot rolling, both legs closed on the ground in
+//!   double support;
+//! - `rocker`: the smooth heel–metatarsal sole a foot rolls on;
+//! - `height`: the root's height over a placed motion, the smoothest that
+//!   asks no leg on the ground to be longer than its angles make it;
 //! - `prescribed`: a scenario's prescribed motion (gait pattern or key
 //!   frames, pelvis tilt, support phases, cycles);
 //! - [`retarget`]: a BVH motion retargeted onto the human model's
@@ -44,11 +48,13 @@
 
 mod filter;
 mod gait;
+mod height;
 mod keyframes;
 mod markers;
 mod planted;
 mod prescribed;
 pub mod retarget;
+mod rocker;
 mod skeletal;
 mod spline;
 mod torques;
@@ -63,8 +69,9 @@ pub use gait::{
 };
 pub use keyframes::{KeyFrameMotion, KeyFrames};
 pub use markers::Markers;
-pub use planted::{FLAT_WIDTH, Planted, plant};
+pub use planted::{FADE, Planted, plant};
 pub use prescribed::{PELVIS_ANGLES, PrescribedMotion, Source};
+pub use rocker::{END_RADIUS, FLAT_WIDTH};
 pub use skeletal::{Channel, SkeletalJoint, SkeletalMotion};
 pub use spline::{CubicEnd, CubicSpline, QuinticSpline};
 pub use torques::{TableError, TorqueTable};
@@ -221,6 +228,16 @@ pub enum MotionError {
         what: &'static str,
         /// The row where elimination found no pivot.
         row: usize,
+    },
+    /// The root's height over a placed motion could not be found.
+    #[error(
+        "placing the motion on the ground: the root's height over {frames} frames found no solution (the solver's status: {status})"
+    )]
+    Height {
+        /// The number of frames.
+        frames: usize,
+        /// The solver's status.
+        status: String,
     },
 }
 

@@ -1,58 +1,57 @@
 //! A prescribed joint-space motion of the human body placed on the ground:
-//! the supporting foot rolls on its sole without slipping (paper 001's
-//! walking step is prescribed this way: joint angles from key frames,
-//! "muscle force does not produce control action", the body carried by
-//! the supporting leg).
+//! the supporting foot rolls on its sole without slipping, and both feet
+//! stay on the ground through each double support (paper 001's walking
+//! step is prescribed this way: joint angles from key frames, "muscle
+//! force does not produce control action", the body carried by the
+//! supporting leg; paper 000's chains close as the feet touch the ground).
 //!
-//! **The sole.** Each foot rolls on a heel–toe rocker ([`Rocker`]): a
-//! smooth convex curve in the foot's sagittal plane, from the heel site to
-//! the toe site, given by its radius of curvature as a function of the
-//! foot's pitch θ (toes down positive),
+//! **Rolling.** Each foot rolls on its heel–metatarsal rocker
+//! ([`super::rocker`]). At every frame the joint angles and the root's
+//! orientation come from the motion; in single support the root is
+//! translated so that the supporting foot's contact point lies on the
+//! ground (vertically) and on the ground point it has rolled to
+//! (horizontally): without slipping, that point advances along the foot's
+//! heading by the arc length s(θ) = ∫ ρ dθ rolled since the previous frame.
+//! The swinging foot plays no part: how deep it reaches below the ground is
+//! recorded.
 //!
-//! ```text
-//! ρ(θ) = r + A exp(−(θ/w)²),   A = L / (w √π)
-//! ```
-//!
-//! with L the heel–toe length, r = [`END_RADIUS`] the rounding of the heel
-//! and of the toe, w = [`FLAT_WIDTH`]. Its contact point for pitch θ is
-//! p(θ) = p(0) + ∫₀^θ ρ(φ) (cos φ, sin φ) dφ (forward, up): the heel for a
-//! foot whose toes point up, the sole's middle when the foot is flat (the
-//! curve sags 2–3 mm there), the toe at heel rise. The contact point moves
-//! continuously along the sole and the curve has a continuous curvature,
-//! so the placed motion has continuous velocities and accelerations.
-//!
-//! **Rolling.** At every frame the joint angles and the root's orientation
-//! come from the motion; the root is translated so that the supporting
-//! foot's contact point lies on the ground (vertically) and on the ground
-//! point where it rolled to (horizontally): without slipping, the ground
-//! point advances along the foot's heading by the sole's arc length
-//! s(θ) = ∫ ρ dθ rolled since the previous frame. The swinging foot plays no
-//! part: where it reaches below the ground, how deep is recorded.
-//!
-//! **Double support.** When the support changes (the motion says when;
-//! where it does not, the foot whose lowest sole point is lower), the new
-//! foot's contact is anchored where it is at that frame and both feet roll
-//! for the double support (a given duration): the root moves from where the
-//! old contact holds it to where the new one does along a smooth step
-//! `3τ² − 2τ³`, horizontally and vertically, so that the motion has no
-//! jump. How far each foot's contact point is then from the ground says
-//! how well the motion's two legs agree, and is recorded.
+//! **Double support: the chain closes.** When the support changes (the
+//! motion says when; where it does not, the foot whose lowest sole point is
+//! lower), the new foot's contact is anchored where it is at that frame and
+//! both feet roll until the double support (a given duration) ends. Two legs
+//! of prescribed angles rarely reach the ground at once, so horizontally the
+//! root follows the cubic Hermite curve from where and how fast the old
+//! foot carried it at the double support's start to where and how fast the
+//! new foot carries it at its end (no jump in position or velocity), and
+//! vertically the smoothest path that asks no leg on the ground to be longer
+//! than its angles make it ([`super::height`]). Each leg on the ground whose
+//! contact point is then off its ground point has its hip (flexion,
+//! ab/adduction) and knee corrected by inverse kinematics (Newton's method
+//! on the ankle's position, the ankle keeping the foot's pitch). After
+//! toe-off the trailing leg's correction fades out along `1 − (3τ² − 2τ³)`
+//! over [`FADE`]. What the correction cannot reach (the knee at its
+//! straight limit) is recorded as the feet's distance from the ground.
 //!
 //! The height of the supporting leg (seed notes: "the vertical position of
 //! the stance leg's hip joint") is recorded with each frame.
 
 use super::MotionError;
+use super::rocker::Rocker;
 use crate::Data;
 use crate::algorithms::forward_kinematics;
 use crate::model::Model;
 use nalgebra::{Matrix3, Vector3};
 
-/// The rounding radius of the rocker's heel and toe, m.
-const END_RADIUS: f64 = 0.025;
+/// The most a heel strike waits for the new foot to reach the ground, as a
+/// fraction of the double support.
+const STRIKE_DELAY: f64 = 0.6;
 
-/// The pitch over which the rocker's contact passes from the heel to the
-/// toe (its flat part), rad: 2°.
-pub const FLAT_WIDTH: f64 = 0.035;
+/// The weight of the reference height in double support, against 1 in
+/// single support ([`super::height`]).
+const DOUBLE_WEIGHT: f64 = 0.05;
+
+/// How long the trailing leg's correction takes to fade after toe-off, s.
+pub const FADE: f64 = 0.1;
 
 /// The frames of a planted motion.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,10 +64,10 @@ pub struct Planted {
     pub support: Vec<usize>,
     /// Height of the supporting leg's hip joint centre above the ground, m.
     pub support_hip_height: Vec<f64>,
-    /// Per frame, how far the feet on the ground are above or below it, m: 0
-    /// in single support (the supporting foot's contact point is on the
-    /// ground by construction); in double support the larger height (or
-    /// depth) of the two contact points (the two legs disagreeing).
+    /// Per frame, how far the feet on the ground are from their ground
+    /// points, m: 0 in single support (the supporting foot's contact point
+    /// is on the ground by construction); in double support what the legs'
+    /// correction could not close.
     pub support_lift: Vec<f64>,
     /// Per frame, how deep the swinging foot's lowest sole point is below
     /// the ground, m (0 where it clears it).
@@ -83,20 +82,37 @@ pub struct Planted {
 }
 
 impl Planted {
-    /// The most the feet on the ground are off it over the motion, m.
+    /// The most the feet on the ground are off their ground points over the
+    /// motion, m.
     pub fn max_support_lift(&self) -> f64 {
         self.support_lift.iter().cloned().fold(0.0, f64::max)
+    }
+
+    /// The frames `range` only.
+    pub fn crop(&self, range: std::ops::Range<usize>) -> Planted {
+        let r = range.start.min(self.times.len())..range.end.min(self.times.len());
+        Planted {
+            times: self.times[r.clone()].to_vec(),
+            qs: self.qs[r.clone()].to_vec(),
+            support: self.support[r.clone()].to_vec(),
+            support_hip_height: self.support_hip_height[r.clone()].to_vec(),
+            support_lift: self.support_lift[r.clone()].to_vec(),
+            penetration: self.penetration[r.clone()].to_vec(),
+            support_pitch: self.support_pitch[r.clone()].to_vec(),
+            double_support: self.double_support[r].to_vec(),
+        }
     }
 }
 
 /// Places a motion of the human `model` (free root, `foot_r`/`foot_l` with
-/// the sole sites `heel_s`, `met1_s`, `met5_s`, `toe_s`, and `thigh_s`
-/// bodies) on the ground at `ground` (m, along +z). `joints(t, q)` writes
-/// the joint coordinates and the root's orientation of time `t` into `q`
-/// (the standing pose on entry; the root position it writes is ignored);
-/// `support(t)` says which foot supports (0 right, 1 left), or `None` to
-/// take the lower; `double_support` (s) is how long both feet roll after
-/// each change of support.
+/// the sole sites `heel_s`, `met1_s`, `met5_s`, `toe_s`, `thigh_s` bodies,
+/// Euler-angle hips `hip_s` and revolute `knee_s`, `ankle_s`) on the ground
+/// at `ground` (m, along +z). `joints(t, q)` writes the joint coordinates
+/// and the root's orientation of time `t` into `q` (the standing pose on
+/// entry; the root position it writes is ignored); `support(t)` says which
+/// foot supports (0 right, 1 left), or `None` to take the lower;
+/// `double_support` (s) is how long both feet stay on the ground after each
+/// change of support. `times` must be equally spaced.
 pub fn plant(
     model: &Model,
     times: &[f64],
@@ -106,41 +122,81 @@ pub fn plant(
     double_support: f64,
 ) -> Result<Planted, MotionError> {
     let sites = Sites::find(model)?;
-    let (standing, iq) = (&sites.standing, sites.iq);
     let mut data = model.data();
+    // pass 1: the motion's own kinematics, the root horizontally at 0
+    let mut kin = Vec::with_capacity(times.len());
+    for &t in times {
+        let mut q = sites.standing.clone();
+        joints(t, &mut q)?;
+        let z = sites.standing[sites.iq + 2];
+        q[sites.iq..sites.iq + 3].copy_from_slice(&[0.0, 0.0, z]);
+        kin.push(sites.frame(model, &mut data, q)?);
+    }
+    let feet: Vec<usize> = times
+        .iter()
+        .zip(&kin)
+        .map(|(&t, k)| support(t).filter(|&f| f < 2).unwrap_or(usize::from(k.lowest[1] < k.lowest[0])))
+        .collect();
+    // pass 2: the root, foot by foot and double support by double support
+    let dt = if times.len() > 1 { times[1] - times[0] } else { 1.0 };
+    let walk = Walk { kin: &kin, feet: &feet, times, ground, double_support, dt };
+    let start = Vector3::new(sites.standing[sites.iq], sites.standing[sites.iq + 1], 0.0);
+    let path = RootPath::new(&walk, start)?;
+    // pass 3: the legs closed on the ground in double support, and the
+    // trailing leg's correction fading after toe-off
     let mut out = Planted {
         times: times.to_vec(),
         qs: vec![],
-        support: vec![],
+        support: path.support.clone(),
         support_hip_height: vec![],
         support_lift: vec![],
         penetration: vec![],
         support_pitch: vec![],
         double_support: vec![],
     };
-    let mut anchors =
-        Anchors { current: None, previous: None, root: Vector3::new(standing[iq], standing[iq + 1], 0.0) };
-    for &t in times {
-        let mut q = standing.clone();
-        joints(t, &mut q)?;
-        // the feet relative to the root at its standing height, horizontally at 0
-        q[iq..iq + 3].copy_from_slice(&[0.0, 0.0, standing[iq + 2]]);
-        forward_kinematics(model, &mut data, &q).map_err(|_| missing("a valid configuration".into()))?;
-        let feet = Feet { model, data: &data, sites: &sites };
-        let lowest = feet.lowest();
-        let foot = support(t).filter(|&f| f < 2).unwrap_or(if lowest[0] <= lowest[1] { 0 } else { 1 });
-        let placed = anchors.place(&feet, foot, t, ground, double_support);
-        q[iq] = placed.root.x;
-        q[iq + 1] = placed.root.y;
-        q[iq + 2] += placed.root.z;
-        let swing_low = (0..2).filter(|k| !placed.on_ground[*k]).map(|k| lowest[k]).fold(f64::INFINITY, f64::min);
-        out.penetration.push((ground - swing_low - placed.root.z).max(0.0));
-        out.support_lift.push(placed.off_ground);
-        out.support_pitch.push(feet.pitch(foot));
+    let mut fading: Option<Fading> = None;
+    for (f, k) in kin.iter().enumerate() {
+        let root = path.root[f];
+        let mut q = k.q.clone();
+        q[sites.iq] = root.x;
+        q[sites.iq + 1] = root.y;
+        q[sites.iq + 2] += root.z;
+        let mut lift = 0.0f64;
+        let mut on_ground = [false; 2];
+        let foot = path.support[f];
+        on_ground[foot] = true;
+        let mut closing = vec![(foot, path.demand[f])];
+        if let Some((old, demand)) = path.double[f] {
+            on_ground[old] = true;
+            closing.push((old, demand));
+        }
+        for &(leg, target) in &closing {
+            let shift = target - root;
+            if shift.norm() > 1e-7 {
+                let miss = sites.close(model, &mut data, &mut q, leg, shift, k.feet[leg].theta);
+                lift = lift.max(miss);
+            }
+        }
+        if let Some((old, _)) = path.double[f] {
+            let correction = sites.legs[old].iter().map(|&i| (i, q[i] - k.q[i])).collect();
+            fading = Some(Fading { leg: old, correction, since: times[f] });
+        } else if let Some(Fading { leg, correction, since: t_off }) = &fading {
+            let tau = ((times[f] - t_off) / FADE).min(1.0);
+            let w = 1.0 - tau * tau * (3.0 - 2.0 * tau);
+            for &(i, d) in correction {
+                q[i] += w * d;
+            }
+            if tau >= 1.0 || foot == *leg {
+                fading = None;
+            }
+        }
+        let swing_low = sites.lowest_after(model, &mut data, &q, &on_ground)?;
+        out.penetration.push((ground - swing_low).max(0.0));
+        out.support_lift.push(lift);
+        out.support_pitch.push(k.feet[foot].theta);
+        out.support_hip_height.push(path.hip[f] + root.z - ground);
+        out.double_support.push(path.double[f].is_some());
         out.qs.push(q);
-        out.support.push(foot);
-        out.support_hip_height.push(placed.hip + placed.root.z - ground);
-        out.double_support.push(placed.on_ground[0] && placed.on_ground[1]);
     }
     Ok(out)
 }
@@ -155,88 +211,40 @@ fn missing(what: String) -> MotionError {
     }
 }
 
-/// A foot's heel–toe rocker (the module's equations), in the foot's frame.
-#[derive(Clone, Debug)]
-struct Rocker {
-    /// The foot's forward axis (heel to toe, level in the standing pose).
-    forward: Vector3<f64>,
-    /// The foot's up axis (world up in the standing pose).
-    up: Vector3<f64>,
-    /// The heel's point at the sole's level on the foot's midline, m.
-    heel: Vector3<f64>,
-    /// Heel–toe length L, m.
-    length: f64,
-    /// How far the rocker's middle lies below the sole's level, m (its ends
-    /// are at the level).
-    sag: f64,
+/// A trailing leg's correction fading after toe-off.
+struct Fading {
+    /// The leg (0 right, 1 left).
+    leg: usize,
+    /// Its coordinates' corrections at toe-off: (q index, change).
+    correction: Vec<(usize, f64)>,
+    /// The toe-off's time, s.
+    since: f64,
 }
 
-impl Rocker {
-    /// The rocker of a foot whose standing orientation is `rot` (world from
-    /// foot), with its heel and toe sites and all its sole sites `sole` at
-    /// those positions in the foot's frame.
-    fn new(rot: &Matrix3<f64>, heel: Vector3<f64>, toe: Vector3<f64>, sole: &[Vector3<f64>]) -> Self {
-        let up = rot.transpose() * Vector3::z();
-        let d = toe - heel;
-        let along = d - up * d.dot(&up);
-        let length = along.norm().max(1e-6);
-        let forward = along / length;
-        let lateral = forward.cross(&up);
-        let mid = sole.iter().fold(Vector3::zeros(), |a, p| a + p) / sole.len().max(1) as f64;
-        let heel = heel + lateral * (mid - heel).dot(&lateral);
-        let mut r = Rocker { forward, up, heel, length, sag: 0.0 };
-        let end = 4.0 * FLAT_WIDTH;
-        r.sag = 0.5 * (r.profile(end)[1] + r.profile(-end)[1]);
-        r
-    }
+/// One foot at one frame of the motion's own kinematics.
+#[derive(Clone, Copy, Debug)]
+struct FootFrame {
+    /// Pitch, rad (toes down positive).
+    theta: f64,
+    /// The forward axis on the ground (unit).
+    heading: Vector3<f64>,
+    /// The rocker's contact point (world axes, the root horizontally at 0).
+    contact: Vector3<f64>,
+    /// The rocker's arc length s(θ), m.
+    arc: f64,
+}
 
-    /// The radius of curvature ρ(θ), m.
-    fn radius(&self, theta: f64) -> f64 {
-        let a = self.length / (FLAT_WIDTH * std::f64::consts::PI.sqrt());
-        END_RADIUS + a * (-(theta / FLAT_WIDTH).powi(2)).exp()
-    }
-
-    /// ∫₀^θ ρ(φ) (cos φ, sin φ, 1) dφ: the contact point's travel forward
-    /// and up in the foot's frame, and the arc length rolled (composite
-    /// Simpson over the flat part, closed form for the ends' constant r).
-    fn profile(&self, theta: f64) -> [f64; 3] {
-        let r = END_RADIUS;
-        let mut out = [r * theta.sin(), r * (1.0 - theta.cos()), r * theta];
-        let b = theta.clamp(-6.0 * FLAT_WIDTH, 6.0 * FLAT_WIDTH);
-        let n = 48;
-        let h = b / n as f64;
-        for k in 0..=n {
-            let phi = k as f64 * h;
-            let w = if k == 0 || k == n {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            let g = (self.radius(phi) - r) * w * h / 3.0;
-            out[0] += g * phi.cos();
-            out[1] += g * phi.sin();
-            out[2] += g;
-        }
-        out
-    }
-
-    /// The contact point for pitch `theta` (rad, toes down positive), in
-    /// the foot's frame, and the arc length s(θ) from the flat pose, m.
-    fn contact(&self, theta: f64) -> (Vector3<f64>, f64) {
-        let [u, h, s] = self.profile(theta);
-        (self.heel + self.forward * (0.5 * self.length + u) + self.up * (h - self.sag), s)
-    }
-
-    /// The pitch of a foot of orientation `rot` (world from foot), rad, and
-    /// its heading (the forward axis on the ground, unit).
-    fn pitch(&self, rot: &Matrix3<f64>) -> (f64, Vector3<f64>) {
-        let f = rot * self.forward;
-        let level = (f.x * f.x + f.y * f.y).sqrt();
-        let heading = if level > 1e-9 { Vector3::new(f.x / level, f.y / level, 0.0) } else { Vector3::x() };
-        ((-f.z).atan2(level), heading)
-    }
+/// One frame of the motion's own kinematics (the root horizontally at 0,
+/// at its standing height).
+struct Kin {
+    /// The configuration.
+    q: Vec<f64>,
+    /// Each foot.
+    feet: [FootFrame; 2],
+    /// Each hip joint centre's height.
+    hips: [f64; 2],
+    /// Each foot's lowest sole site's height.
+    lowest: [f64; 2],
 }
 
 /// What of the human model the placing reads.
@@ -255,19 +263,23 @@ struct Sites {
     /// Each leg's thigh body (right, left), whose origin is the hip joint
     /// centre.
     hips: [usize; 2],
+    /// Each leg's corrected coordinates: hip flexion, hip ab/adduction,
+    /// knee (q indices), then the ankle.
+    legs: [[usize; 4]; 2],
 }
 
 impl Sites {
-    /// The standing pose, root, sole sites, feet, rockers and thighs of
-    /// `model`.
+    /// The standing pose, root, sole sites, feet, rockers, thighs and leg
+    /// coordinates of `model`.
     fn find(model: &Model) -> Result<Self, MotionError> {
         let standing = model.pose("standing").ok_or_else(|| missing("the standing pose".into()))?.to_vec();
-        let root = model.joint_index("root").ok_or_else(|| missing("the root joint".into()))?;
-        let iq = model.idx_q(root);
+        let joint = |name: &str| model.joint_index(name).ok_or_else(|| missing(format!("the joint {name}")));
+        let iq = model.idx_q(joint("root")?);
         let mut data = model.data();
         forward_kinematics(model, &mut data, &standing).map_err(|_| missing("a valid standing pose".into()))?;
         let mut soles = [vec![], vec![]];
         let (mut feet, mut hips) = ([0; 2], [0; 2]);
+        let mut legs = [[0; 4]; 2];
         let mut rockers = vec![];
         for (k, s) in ["r", "l"].iter().enumerate() {
             feet[k] = model.body_index(&format!("foot_{s}")).ok_or_else(|| missing(format!("body foot_{s}")))?;
@@ -281,57 +293,294 @@ impl Sites {
                 soles[k].push(f);
                 local.push(fr.placement.trans);
             }
-            // the rocker ends at the metatarsal heads, where a foot rolls after
-            // heel rise (the toes, not a segment of their own, bend there)
-            let mtp = (local[1] + local[2]) * 0.5;
-            rockers.push(Rocker::new(&data.placement(feet[k]).rot, local[0], mtp, &local));
+            // the rocker runs from the heel to the toe: the foot is one
+            // rigid segment, as in the models whose inverse kinematics
+            // give the measured angles (OpenSim's gait models lock the
+            // toes)
+            rockers.push(Rocker::new(&data.placement(feet[k]).rot, local[0], local[3], &local));
             hips[k] = model.body_index(&format!("thigh_{s}")).ok_or_else(|| missing(format!("body thigh_{s}")))?;
+            let hip = model.idx_q(joint(&format!("hip_{s}"))?);
+            if model.nq_of(joint(&format!("hip_{s}"))?) < 2 {
+                return Err(missing(format!("the Euler-angle hip_{s}")));
+            }
+            legs[k] =
+                [hip, hip + 1, model.idx_q(joint(&format!("knee_{s}"))?), model.idx_q(joint(&format!("ankle_{s}"))?)];
         }
         let rockers = [rockers[0].clone(), rockers[1].clone()];
-        Ok(Sites { standing, iq, soles, feet, rockers, hips })
-    }
-}
-
-/// The feet of one frame, relative to the root horizontally at 0 (the
-/// kinematics in `data`).
-struct Feet<'a> {
-    model: &'a Model,
-    data: &'a Data,
-    sites: &'a Sites,
-}
-
-impl Feet<'_> {
-    /// The height of foot `foot`'s hip joint centre.
-    fn hip(&self, foot: usize) -> f64 {
-        self.data.placement(self.sites.hips[foot]).trans.z
+        Ok(Sites { standing, iq, soles, feet, rockers, hips, legs })
     }
 
-    /// Each foot's lowest sole site's height.
-    fn lowest(&self) -> [f64; 2] {
-        let mut lowest = [f64::INFINITY; 2];
-        for (k, low) in lowest.iter_mut().enumerate() {
-            for &f in &self.sites.soles[k] {
-                let fr = &self.model.frames()[f];
-                *low = low.min((self.data.placement(fr.body) * &fr.placement).trans.z);
+    /// The kinematics of configuration `q`.
+    fn frame(&self, model: &Model, data: &mut Data, q: Vec<f64>) -> Result<Kin, MotionError> {
+        forward_kinematics(model, data, &q).map_err(|_| missing("a valid configuration".into()))?;
+        let foot = |k: usize| {
+            let x = data.placement(self.feet[k]);
+            let (theta, heading) = self.rockers[k].pitch(&x.rot);
+            let (p, arc) = self.rockers[k].contact(theta);
+            FootFrame { theta, heading, contact: x.act_point(&p), arc }
+        };
+        let feet = [foot(0), foot(1)];
+        let hips = [data.placement(self.hips[0]).trans.z, data.placement(self.hips[1]).trans.z];
+        let lowest = [self.lowest(model, data, 0), self.lowest(model, data, 1)];
+        Ok(Kin { q, feet, hips, lowest })
+    }
+
+    /// Foot `k`'s lowest sole site's height (the kinematics in `data`).
+    fn lowest(&self, model: &Model, data: &Data, k: usize) -> f64 {
+        self.soles[k]
+            .iter()
+            .map(|&f| {
+                let fr = &model.frames()[f];
+                (data.placement(fr.body) * &fr.placement).trans.z
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The lowest sole site of the feet not `on_ground` in configuration
+    /// `q` (infinity if both are).
+    fn lowest_after(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        on_ground: &[bool; 2],
+    ) -> Result<f64, MotionError> {
+        if on_ground[0] && on_ground[1] {
+            return Ok(f64::INFINITY);
+        }
+        forward_kinematics(model, data, q).map_err(|_| missing("a valid configuration".into()))?;
+        Ok((0..2).filter(|k| !on_ground[*k]).map(|k| self.lowest(model, data, k)).fold(f64::INFINITY, f64::min))
+    }
+
+    /// Moves leg `leg`'s foot by `shift` (world, m) in configuration `q`,
+    /// keeping its pitch `theta`: damped Gauss–Newton steps on the ankle's
+    /// position over the hip's flexion and ab/adduction and the knee
+    /// (finite-difference Jacobian; a step is taken only if it brings the
+    /// ankle closer; the knee straight at most), the ankle restoring the
+    /// pitch after each. Returns how far the foot stays from where it
+    /// should be, m.
+    fn close(&self, model: &Model, data: &mut Data, q: &mut [f64], leg: usize, shift: Vector3<f64>, theta: f64) -> f64 {
+        let [hip, add, knee, ankle] = self.legs[leg];
+        let at = |q: &[f64], data: &mut Data| -> Option<(Vector3<f64>, f64)> {
+            forward_kinematics(model, data, q).ok()?;
+            let x = data.placement(self.feet[leg]);
+            Some((x.trans, self.rockers[leg].pitch(&x.rot).0))
+        };
+        let Some((start, _)) = at(q, data) else { return shift.norm() };
+        let target = start + shift;
+        let mut miss = shift.norm();
+        for _ in 0..12 {
+            if miss < 1e-5 {
+                break;
+            }
+            let Some((now, _)) = at(q, data) else { break };
+            let err = target - now;
+            let mut jac = Matrix3::zeros();
+            for (c, &i) in [hip, add, knee].iter().enumerate() {
+                let h = 1e-6;
+                q[i] += h;
+                let moved = at(q, data).map_or(now, |(p, _)| p);
+                q[i] -= h;
+                jac.set_column(c, &((moved - now) / h));
+            }
+            // (JᵀJ + λ²I) δ = Jᵀ e, λ = 1 cm of ankle travel per radian
+            let damped = jac.transpose() * jac + Matrix3::identity() * 1e-4;
+            let Some(step) = damped.lu().solve(&(jac.transpose() * err)) else { break };
+            let saved = [q[hip], q[add], q[knee], q[ankle]];
+            let mut scale = 1.0;
+            let mut better = false;
+            while scale > 1e-3 {
+                q[hip] = saved[0] + scale * step[0];
+                q[add] = saved[1] + scale * step[1];
+                q[knee] = (saved[2] + scale * step[2]).max(0.0);
+                q[ankle] = saved[3];
+                if let Some((_, pitch)) = at(q, data) {
+                    q[ankle] -= pitch - theta;
+                }
+                match at(q, data) {
+                    Some((p, _)) if (target - p).norm() < miss => {
+                        miss = (target - p).norm();
+                        better = true;
+                        break;
+                    }
+                    _ => scale *= 0.5,
+                }
+            }
+            if !better {
+                [q[hip], q[add], q[knee], q[ankle]] = saved;
+                break;
             }
         }
-        lowest
+        miss
+    }
+}
+
+/// The root's translation at every frame (horizontally absolute,
+/// vertically from its standing height), each frame's supporting roll's
+/// demand, the double supports and the supporting hip's height relative to
+/// the root.
+struct RootPath {
+    /// The supporting foot per frame (the motion's, but where a new foot
+    /// has not reached the ground yet at its heel strike).
+    support: Vec<usize>,
+    /// The root's translation.
+    root: Vec<Vector3<f64>>,
+    /// Where the supporting foot's roll would put the root.
+    demand: Vec<Vector3<f64>>,
+    /// In double support: the old foot and where its roll would put the
+    /// root.
+    double: Vec<Option<(usize, Vector3<f64>)>>,
+    /// The supporting hip's height relative to the root (blended over the
+    /// double support).
+    hip: Vec<f64>,
+}
+
+/// What the root's path is made from: the motion's own kinematics `kin`,
+/// its supporting feet, its `times` (spacing `dt`, s), the ground's height
+/// (m) and the double supports' duration (s).
+struct Walk<'a> {
+    kin: &'a [Kin],
+    feet: &'a [usize],
+    times: &'a [f64],
+    ground: f64,
+    double_support: f64,
+    dt: f64,
+}
+
+impl RootPath {
+    /// The path of the motion `w`, its root starting at the standing pose's
+    /// `start` (horizontally).
+    fn new(w: &Walk, start: Vector3<f64>) -> Result<Self, MotionError> {
+        let n = w.kin.len();
+        let mut path = RootPath {
+            support: w.feet.to_vec(),
+            root: vec![Vector3::zeros(); n],
+            demand: vec![Vector3::zeros(); n],
+            double: vec![None; n],
+            hip: vec![0.0; n],
+        };
+        if n == 0 {
+            return Ok(path);
+        }
+        // the first frame: the other foot is on the ground too, as if it
+        // had just handed over the support
+        let mut old = Roll::anchored(&w.kin[0], 1 - w.feet[0], &start);
+        let mut f0 = 0;
+        while f0 < n {
+            let foot = w.feet[f0];
+            let nominal = w.times[f0];
+            // the heel strike: where the new foot has not reached the ground
+            // yet, the old one carries on (for at most STRIKE_DELAY of the
+            // double support)
+            while f0 > 0
+                && f0 < n
+                && w.feet[f0] == foot
+                && w.times[f0] - nominal < STRIKE_DELAY * w.double_support
+                && w.kin[f0].feet[foot].contact.z > w.kin[f0].feet[old.foot].contact.z + 1e-4
+            {
+                path.carry(w, f0, &mut old);
+                f0 += 1;
+            }
+            if f0 >= n || w.feet[f0] != foot {
+                continue;
+            }
+            // the double support from f0: the old roll goes on, the new one
+            // is anchored where the old one holds the root
+            let carried = old.demand(&w.kin[f0], w.ground);
+            let mut new = Roll::anchored(&w.kin[f0], foot, &carried);
+            let mut f1 = f0;
+            let mut olds = vec![];
+            while f1 < n && w.feet[f1] == foot && w.times[f1] - nominal < w.double_support {
+                olds.push(old.demand(&w.kin[f1], w.ground));
+                path.demand[f1] = new.demand(&w.kin[f1], w.ground);
+                f1 += 1;
+            }
+            // a double support the motion's end cuts short stays on the old
+            // foot (its end state is not in the motion)
+            let cut = f1 == n && f1 > f0 && w.times[f1 - 1] - nominal + w.dt < w.double_support;
+            if cut {
+                for f in f0..f1 {
+                    path.root[f] = olds[f - f0];
+                    path.double[f] = Some((old.foot, olds[f - f0]));
+                    path.hip[f] = w.kin[f].hips[old.foot];
+                }
+            } else if f1 > f0 {
+                path.blend(w, old.foot, new, f0..f1, &olds);
+            }
+            // single support until the next change
+            while f1 < n && w.feet[f1] == foot {
+                path.carry(w, f1, &mut new);
+                f1 += 1;
+            }
+            old = new;
+            f0 = f1;
+        }
+        path.settle_height(w.dt)?;
+        Ok(path)
     }
 
-    /// Foot `foot`'s pitch (rad), heading, rocker contact point (world,
-    /// relative to the root horizontally at 0) and arc length.
-    fn contact(&self, foot: usize) -> (f64, Vector3<f64>, Vector3<f64>, f64) {
-        let x = self.data.placement(self.sites.feet[foot]);
-        let rocker = &self.sites.rockers[foot];
-        let (theta, heading) = rocker.pitch(&x.rot);
-        let (p, s) = rocker.contact(theta);
-        (theta, heading, x.act_point(&p), s)
+    /// Frame `f` carried by `roll` alone.
+    fn carry(&mut self, w: &Walk, f: usize, roll: &mut Roll) {
+        let d = roll.demand(&w.kin[f], w.ground);
+        self.demand[f] = d;
+        self.root[f] = d;
+        self.hip[f] = w.kin[f].hips[roll.foot];
+        self.support[f] = roll.foot;
     }
 
-    /// Foot `foot`'s pitch, rad.
-    fn pitch(&self, foot: usize) -> f64 {
-        self.contact(foot).0
+    /// The double support `frames` from foot `old` (its demands `olds`) to
+    /// the roll `new` (its demands already in `self.demand`): the root on
+    /// the Hermite curve from where and how fast the old foot carried it to
+    /// where and how fast the new one carries it at the end, the hip's
+    /// height passing from the old leg's to the new one's.
+    fn blend(&mut self, w: &Walk, old: usize, new: Roll, frames: std::ops::Range<usize>, olds: &[Vector3<f64>]) {
+        let (f0, f1) = (frames.start, frames.end);
+        let last = f1 - 1;
+        let foot = new.foot;
+        let after = if f1 < w.kin.len() && w.feet[f1] == foot {
+            let mut ahead = new;
+            ahead.demand(&w.kin[f1], w.ground)
+        } else {
+            self.demand[last] + (self.demand[last] - self.demand[last.saturating_sub(1)])
+        };
+        let carried = olds[0];
+        let v0 = if f0 > 0 {
+            (carried - self.root[f0 - 1]) / w.dt
+        } else {
+            (olds.get(1).unwrap_or(&carried) - carried) / w.dt
+        };
+        let v1 = (after - self.demand[last]) / w.dt;
+        let span = (last - f0) as f64 * w.dt;
+        for f in frames {
+            let tau = if span > 0.0 { (f - f0) as f64 * w.dt / span } else { 1.0 };
+            let s = tau * tau * (3.0 - 2.0 * tau);
+            self.root[f] = hermite(carried, v0 * span, self.demand[last], v1 * span, tau);
+            self.double[f] = Some((old, olds[f - f0]));
+            self.hip[f] = w.kin[f].hips[old] * (1.0 - s) + w.kin[f].hips[foot] * s;
+        }
     }
+
+    /// The root's height ([`super::height`]): the reference is the
+    /// supporting foot's height in single support and the Hermite curve in
+    /// double support; no foot on the ground may need a longer leg.
+    fn settle_height(&mut self, dt: f64) -> Result<(), MotionError> {
+        let target: Vec<f64> = self.root.iter().map(|r| r.z).collect();
+        let weight: Vec<f64> = self.double.iter().map(|d| if d.is_some() { DOUBLE_WEIGHT } else { 1.0 }).collect();
+        let ceiling: Vec<f64> =
+            self.demand.iter().zip(&self.double).map(|(d, o)| o.map_or(d.z, |(_, o)| d.z.min(o.z))).collect();
+        let height = super::height::root_height(&target, &weight, &ceiling, dt)?;
+        for (r, z) in self.root.iter_mut().zip(height) {
+            r.z = z;
+        }
+        Ok(())
+    }
+}
+
+/// The cubic Hermite curve from `p0` (tangent `m0`, per unit τ) to `p1`
+/// (tangent `m1`) at `tau` ∈ [0, 1].
+fn hermite(p0: Vector3<f64>, m0: Vector3<f64>, p1: Vector3<f64>, m1: Vector3<f64>, tau: f64) -> Vector3<f64> {
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    p0 * (2.0 * t3 - 3.0 * t2 + 1.0) + m0 * (t3 - 2.0 * t2 + tau) + p1 * (-2.0 * t3 + 3.0 * t2) + m1 * (t3 - t2)
 }
 
 /// A foot rolling on the ground: the ground point its contact touches and
@@ -342,97 +591,25 @@ struct Roll {
     foot: usize,
     /// The ground point under the contact (z unused).
     ground: Vector3<f64>,
-    /// The arc length s(θ) at that frame, m.
+    /// The arc length s(θ) at the last frame, m.
     arc: f64,
 }
 
 impl Roll {
-    /// The root's position this foot demands (horizontally where it rolled
-    /// to, vertically its contact on the ground at `ground`), after
-    /// rolling to this frame; `root_xy` unused.
-    fn demand(&mut self, feet: &Feet, ground: f64) -> Vector3<f64> {
-        let (_, heading, c, s) = feet.contact(self.foot);
-        self.ground += heading * (s - self.arc);
-        self.arc = s;
-        Vector3::new(self.ground.x - c.x, self.ground.y - c.y, ground - c.z)
+    /// The root's translation this foot demands at the frame `kin`
+    /// (horizontally where it rolled to, vertically its contact on the
+    /// ground at `ground`), after rolling to it.
+    fn demand(&mut self, kin: &Kin, ground: f64) -> Vector3<f64> {
+        let f = &kin.feet[self.foot];
+        self.ground += f.heading * (f.arc - self.arc);
+        self.arc = f.arc;
+        Vector3::new(self.ground.x - f.contact.x, self.ground.y - f.contact.y, ground - f.contact.z)
     }
 
-    /// A foot's roll anchored where its contact is with the root at `root`.
-    fn anchored(feet: &Feet, foot: usize, root: &Vector3<f64>) -> Self {
-        let (_, _, c, s) = feet.contact(foot);
-        Roll { foot, ground: Vector3::new(root.x + c.x, root.y + c.y, 0.0), arc: s }
-    }
-}
-
-/// One frame placed: the root's translation (horizontally absolute,
-/// vertically from its standing height), the supporting hip's height
-/// relative to it, which feet are on the ground and how far off it the
-/// worse of them is.
-struct Placed {
-    root: Vector3<f64>,
-    hip: f64,
-    on_ground: [bool; 2],
-    off_ground: f64,
-}
-
-/// The rolling contacts as the frames go by.
-struct Anchors {
-    /// The supporting foot's roll.
-    current: Option<Roll>,
-    /// The one before it while the double support lasts, with the time the
-    /// new one took over.
-    previous: Option<(Roll, f64)>,
-    /// The root's last translation.
-    root: Vector3<f64>,
-}
-
-impl Anchors {
-    /// Places the frame at time `t` with foot `foot` supporting: its roll
-    /// holds the root, or during the double support (`double_support` s)
-    /// the root moves from where the old roll holds it to where the new one
-    /// does along a smooth step, the hip passing from the old leg's to the
-    /// new one's.
-    fn place(&mut self, feet: &Feet, foot: usize, t: f64, ground: f64, double_support: f64) -> Placed {
-        match self.current {
-            None => {
-                // the first frame: the other foot is on the ground too, as
-                // if it had just handed over the support
-                self.current = Some(Roll::anchored(feet, foot, &self.root));
-                self.previous = Some((Roll::anchored(feet, 1 - foot, &self.root), t));
-            }
-            Some(mut old) if old.foot != foot => {
-                // the other foot takes over where the old one holds the root
-                let root = old.demand(feet, ground);
-                self.current = Some(Roll::anchored(feet, foot, &root));
-                self.previous = Some((old, t));
-            }
-            _ => {}
-        }
-        let mut on_ground = [false; 2];
-        on_ground[foot] = true;
-        let mut roll = self.current.take().unwrap_or_else(|| Roll::anchored(feet, foot, &self.root));
-        let mut root = roll.demand(feet, ground);
-        self.current = Some(roll);
-        let mut hip = feet.hip(foot);
-        let mut off_ground = 0.0;
-        if let Some((mut old, t0)) = self.previous {
-            let tau = if double_support > 0.0 { (t - t0) / double_support } else { 1.0 };
-            if tau < 1.0 {
-                let from = old.demand(feet, ground);
-                let s = tau * tau * (3.0 - 2.0 * tau);
-                let new = root;
-                root = from * (1.0 - s) + new * s;
-                hip = feet.hip(old.foot) * (1.0 - s) + hip * s;
-                on_ground[old.foot] = true;
-                // each contact's height above (or depth below) the ground
-                // once blended
-                off_ground = (root.z - from.z).abs().max((root.z - new.z).abs());
-                self.previous = Some((old, t0));
-            } else {
-                self.previous = None;
-            }
-        }
-        self.root = root;
-        Placed { root, hip, on_ground, off_ground }
+    /// Foot `foot`'s roll anchored where its contact is at the frame `kin`
+    /// with the root at `root`.
+    fn anchored(kin: &Kin, foot: usize, root: &Vector3<f64>) -> Self {
+        let f = &kin.feet[foot];
+        Roll { foot, ground: Vector3::new(root.x + f.contact.x, root.y + f.contact.y, 0.0), arc: f.arc }
     }
 }

@@ -70,11 +70,16 @@ impl PrescribedMotion {
         usize::from(!right)
     }
 
-    /// The frames at `rate` (Hz) over the whole motion, placed on the
-    /// ground at height 0 with the supporting foot planted.
-    pub fn frames(&self, model: &Model, rate: f64) -> Result<Planted, MotionError> {
+    /// The frames at `rate` (Hz) over the whole motion and `pad` cycles
+    /// before and after it (the motion is periodic: a lead-in and a
+    /// lead-out keep a filter's ends off the motion), placed on the ground
+    /// at height 0 with the supporting foot rolling. The motion's own
+    /// frames are those at 0 ≤ t ≤ [`Self::duration`].
+    pub fn frames(&self, model: &Model, rate: f64, pad: usize) -> Result<Planted, MotionError> {
         let n = (self.duration() * rate).round().max(2.0) as usize;
-        let times: Vec<f64> = (0..=n).map(|k| k as f64 * self.duration() / n as f64).collect();
+        let dt = self.duration() / n as f64;
+        let lead = (pad as f64 * self.period() / dt).round() as i64;
+        let times: Vec<f64> = (-lead..=n as i64 + lead).map(|k| k as f64 * dt).collect();
         let idx = |j: &str| model.joint_index(j).map(|b| model.idx_q(b));
         let legs: Option<Vec<[usize; 3]>> = ["r", "l"]
             .iter()
