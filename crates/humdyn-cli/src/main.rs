@@ -3,6 +3,7 @@
 
 mod commands;
 mod figures;
+mod normative;
 mod output;
 mod plot;
 mod report;

@@ -119,6 +119,23 @@ pub struct Shade {
     pub color: Rgb,
 }
 
+/// A filled band from `lo` to `hi` over `x`, behind a panel's lines (a
+/// normative range: mean ± 1 SD). Give it a light colour and a label for
+/// the panel's legend.
+#[derive(Clone, Debug, Default)]
+pub struct Band<'a> {
+    /// Legend label.
+    pub label: &'a str,
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Lower edge.
+    pub lo: &'a [f64],
+    /// Upper edge.
+    pub hi: &'a [f64],
+    /// Fill colour.
+    pub color: Rgb,
+}
+
 /// One bar of a timeline row: the state holds over `[x0, x1]`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Bar {
@@ -194,6 +211,8 @@ pub struct Panel<'a> {
     pub hlines: Vec<HLine>,
     /// Shaded x-intervals, behind the data.
     pub shading: Vec<Shade>,
+    /// Filled bands, behind the lines.
+    pub bands: Vec<Band<'a>>,
     /// Timeline rows, top to bottom.
     pub timeline: Vec<TimelineRow>,
     /// The y range; `None` fits the data and the reference lines.
@@ -479,6 +498,14 @@ fn draw_panel(
         return draw_timeline(root, &mut chart, panel, x);
     }
     draw_hlines(root, &chart, panel, x, y)?;
+    for b in &panel.bands {
+        let upper = b.x.iter().zip(b.hi).filter(|(x, y)| x.is_finite() && y.is_finite());
+        let lower = b.x.iter().zip(b.lo).filter(|(x, y)| x.is_finite() && y.is_finite());
+        let outline: Vec<(f64, f64)> = upper.map(|(x, y)| (*x, *y)).chain(lower.rev().map(|(x, y)| (*x, *y))).collect();
+        if outline.len() > 2 {
+            chart.draw_series(std::iter::once(Polygon::new(outline, rgb(b.color).filled()))).map_err(draw_err)?;
+        }
+    }
     draw_lines(&mut chart, panel, y)
 }
 
@@ -486,11 +513,17 @@ fn draw_panel(
 /// for line panels of two series or more.
 fn panel_legend(panel: &Panel, layout: &Layout) -> Vec<LegendEntry> {
     let mut v: Vec<LegendEntry> = vec![];
-    if !panel.timeline.is_empty() || panel.series.len() < 2 {
+    if !panel.timeline.is_empty() || panel.series.len() + panel.bands.len() < 2 {
         return v;
     }
     for s in panel.series.iter().filter(|s| !s.label.is_empty()) {
         let e = LegendEntry::of(s);
+        if !layout.legend.contains(&e) && !v.contains(&e) {
+            v.push(e);
+        }
+    }
+    for b in panel.bands.iter().filter(|b| !b.label.is_empty()) {
+        let e = LegendEntry::patch(b.label, b.color);
         if !layout.legend.contains(&e) && !v.contains(&e) {
             v.push(e);
         }
@@ -538,7 +571,8 @@ fn y_range(panel: &Panel) -> Option<(f64, f64)> {
         return Some((0.0, panel.timeline.len() as f64));
     }
     let ys = panel.series.iter().flat_map(|s| s.y.iter());
-    let (mut y0, mut y1) = panel.y_range.or_else(|| extent(ys))?;
+    let bands = panel.bands.iter().flat_map(|b| b.lo.iter().chain(b.hi.iter()));
+    let (mut y0, mut y1) = panel.y_range.or_else(|| extent(ys.chain(bands)))?;
     if panel.y_range.is_none() {
         for h in panel.hlines.iter().filter(|h| h.y.is_finite()) {
             (y0, y1) = (y0.min(h.y), y1.max(h.y));

@@ -117,6 +117,10 @@ fn the_square_dance_walking_step_checks_the_kinetics_of_walking() {
         assert!(header.split(',').any(|h| h == c), "no column {c}");
     }
     assert!(std::fs::read_to_string(out.join("timeseries.sto")).unwrap().contains("endheader"));
+    // the kinetics over normal walking, in the report too
+    let svg = std::fs::read_to_string(out.join("gait_kinetics.svg")).unwrap();
+    assert!(svg.contains("Schwartz et al. 2008") && svg.contains("gait cycle (%)"), "the gait figure's legend and axis");
+    assert!(std::fs::read_to_string(out.join("report.html")).unwrap().contains("Gait kinetics"));
 }
 
 #[test]

@@ -127,7 +127,15 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     ];
     // the figures, as SVG and PNG
     let mut names: Vec<String> = vec![];
-    for f in crate::figures::table_figures(&ts, &crate::figures::Options::standard(&ts.labels, Some(weight)))? {
+    let mut drawn = crate::figures::table_figures(&ts, &crate::figures::Options::standard(&ts.labels, Some(weight)))?;
+    drawn.extend(crate::normative::gait_kinetics(
+        &ts,
+        motion.period(),
+        motion.right_support[1],
+        model.total_mass(),
+        weight,
+    )?);
+    for f in drawn {
         files.extend(f.files()?);
         names.push(f.name);
     }
