@@ -119,7 +119,10 @@ fn the_square_dance_walking_step_checks_the_kinetics_of_walking() {
     assert!(std::fs::read_to_string(out.join("timeseries.sto")).unwrap().contains("endheader"));
     // the kinetics over normal walking, in the report too
     let svg = std::fs::read_to_string(out.join("gait_kinetics.svg")).unwrap();
-    assert!(svg.contains("Schwartz et al. 2008") && svg.contains("gait cycle (%)"), "the gait figure's legend and axis");
+    assert!(
+        svg.contains("Schwartz et al. 2008") && svg.contains("gait cycle (%)"),
+        "the gait figure's legend and axis"
+    );
     assert!(std::fs::read_to_string(out.join("report.html")).unwrap().contains("Gait kinetics"));
 }
 
@@ -153,6 +156,11 @@ fn prescribed_motion_keys_are_checked_with_their_lines() {
         (base.replace("variants = [\"euler\", \"rigid-spine\"]", "variants = []"), "body.human.variants"),
         (base.replace("period = 1.2", "period = -1.0"), "motion.keyframes.period"),
         (base.replace("knee_r = [", "knee_x = ["), "\"knee_x\" is not a coordinate"),
+        (
+            base.replace("\"rigid-spine\"] }", "\"rigid-spine\"], lengths = { thigh = 9.0 } }"),
+            "body.human.lengths.thigh",
+        ),
+        (base.replace("\"rigid-spine\"] }", "\"rigid-spine\"], lengths = { thig = 0.4 } }"), "unknown field `thig`"),
     ];
     let tramp = std::fs::read_to_string(common::repo().join("scenarios/trampoline.toml")).unwrap();
     let cases: Vec<(String, &str)> = cases

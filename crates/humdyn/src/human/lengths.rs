@@ -6,7 +6,8 @@ use std::fmt;
 
 /// Segment lengths of a subject, m; each `None` keeps the model's table
 /// value ([`table_lengths`](super::table_lengths)). All are distances in the standing pose.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SegmentLengths {
     /// Hip joint centre to knee joint centre.
     pub thigh: Option<f64>,

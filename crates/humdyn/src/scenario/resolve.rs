@@ -182,14 +182,16 @@ fn body(b: &BodySpec, base: &Path) -> Result<Model, ResolveError> {
             if let Some(k) = h.tissue_stiffness {
                 o.tissue_stiffness = k;
             }
+            o.lengths = h.lengths;
             human(&o).map_err(|e| {
-                let key = match e {
-                    HumanError::Height(_) => "body.human.height",
-                    HumanError::Mass(_) => "body.human.mass",
-                    HumanError::TissueStiffness(_) => "body.human.tissue_stiffness",
-                    HumanError::Build(_) | HumanError::Length { .. } => "body.human",
+                let key = match &e {
+                    HumanError::Height(_) => "body.human.height".to_string(),
+                    HumanError::Mass(_) => "body.human.mass".to_string(),
+                    HumanError::TissueStiffness(_) => "body.human.tissue_stiffness".to_string(),
+                    HumanError::Length { field, .. } => format!("body.human.lengths.{field}"),
+                    HumanError::Build(_) => "body.human".to_string(),
                 };
-                bad(key, e.to_string()).into()
+                bad(&key, e.to_string()).into()
             })
         }
         (None, Some(m)) => Ok(load_model(&base.join(m), b.floating)?.model),

@@ -5,7 +5,7 @@
 use crate::algorithms::LimitLaw;
 use crate::contact::{CompliantLaw, Environment, RigidLaw};
 use crate::error::named_choices;
-use crate::human::{Sex, Variant};
+use crate::human::{SegmentLengths, Sex, Variant};
 use crate::sim::Settings;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -305,6 +305,11 @@ pub struct HumanSpec {
     pub variants: Vec<Variant>,
     /// Factor on the soft-tissue stiffness.
     pub tissue_stiffness: Option<f64>,
+    /// The subject's own segment lengths, m (`thigh`, `shank`, `foot`,
+    /// `ankle_height`, `hip_separation`, `heel_behind_ankle`, `trunk`,
+    /// `upper_arm`, `forearm`); each one given replaces the table value.
+    #[serde(default)]
+    pub lengths: SegmentLengths,
 }
 
 /// `[initial]`: a named pose, explicit coordinates, or a seeded random state.
