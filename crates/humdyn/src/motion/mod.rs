@@ -16,7 +16,7 @@
 //! - `planted`: a joint-space motion of the human body placed on the
 //!   ground, its supporting foot rolling, both legs closed on the ground in
 //!   double support;
-//! - `rocker`: the smooth heel–metatarsal sole a foot rolls on;
+//! - `rocker`: the smooth heel–toe sole a foot rolls on;
 //! - `height`: the root's height over a placed motion, the smoothest that
 //!   asks no leg on the ground to be longer than its angles make it;
 //! - `prescribed`: a scenario's prescribed motion (gait pattern or key

@@ -5,7 +5,7 @@
 //! force does not produce control action", the body carried by the
 //! supporting leg; paper 000's chains close as the feet touch the ground).
 //!
-//! **Rolling.** Each foot rolls on its heel–metatarsal rocker
+//! **Rolling.** Each foot rolls on its heel–toe rocker
 //! ([`super::rocker`]). At every frame the joint angles and the root's
 //! orientation come from the motion; in single support the root is
 //! translated so that the supporting foot's contact point lies on the
@@ -17,8 +17,11 @@
 //!
 //! **Double support: the chain closes.** When the support changes (the
 //! motion says when; where it does not, the foot whose lowest sole point is
-//! lower), the new foot's contact is anchored where it is at that frame and
-//! both feet roll until the double support (a given duration) ends. Two legs
+//! lower), the new foot takes over where it reaches the ground (the old one
+//! carries on while the new heel is still above it, for at most
+//! [`STRIKE_DELAY`] of the double support); its contact is anchored where
+//! it is at that frame and both feet roll until the double support (a given
+//! duration from the motion's heel strike) ends. Two legs
 //! of prescribed angles rarely reach the ground at once, so horizontally the
 //! root follows the cubic Hermite curve from where and how fast the old
 //! foot carried it at the double support's start to where and how fast the
@@ -26,8 +29,10 @@
 //! vertically the smoothest path that asks no leg on the ground to be longer
 //! than its angles make it ([`super::height`]). Each leg on the ground whose
 //! contact point is then off its ground point has its hip (flexion,
-//! ab/adduction) and knee corrected by inverse kinematics (Newton's method
-//! on the ankle's position, the ankle keeping the foot's pitch). After
+//! ab/adduction) and knee corrected by inverse kinematics (damped
+//! Gauss–Newton steps on the ankle's position, the ankle keeping the foot's
+//! pitch; in single support too, where the height runs below the supporting
+//! foot's). After
 //! toe-off the trailing leg's correction fades out along `1 − (3τ² − 2τ³)`
 //! over [`FADE`]. What the correction cannot reach (the knee at its
 //! straight limit) is recorded as the feet's distance from the ground.

@@ -1,17 +1,18 @@
 //! A foot's heel–toe rocker: the smooth convex sole a supporting foot rolls
-//! on ([`super::planted`]), given by its radius of curvature as a function
-//! of the foot's pitch θ (toes down positive),
+//! on ([`super::planted`]), from the heel site to the toe site (the foot is
+//! one rigid segment, as in the OpenSim gait models whose inverse
+//! kinematics give measured angles), given by its radius of curvature as a
+//! function of the foot's pitch θ (toes down positive),
 //!
 //! ```text
 //! ρ(θ) = r + A exp(−(θ/w)²),   A = L / (w √π)
 //! ```
 //!
-//! with L the heel–metatarsal length, r = [`END_RADIUS`] the rounding of
-//! the heel and of the metatarsal heads, w = [`FLAT_WIDTH`]. Its contact
-//! point for pitch θ is p(θ) = p(0) + ∫₀^θ ρ(φ) (cos φ, sin φ) dφ (forward,
-//! up): the heel for a foot whose toes point up, the sole's middle when the
-//! foot is flat (the curve sags 2 mm there), the metatarsal heads from heel
-//! rise (the rigid foot has no toes of its own; they bend there). The
+//! with L the heel–toe length, r = [`END_RADIUS`] the rounding of the heel
+//! and of the toe, w = [`FLAT_WIDTH`]. Its contact point for pitch θ is
+//! p(θ) = p(0) + ∫₀^θ ρ(φ) (cos φ, sin φ) dφ (forward, up): the heel for a
+//! foot whose toes point up, the sole's middle when the foot is flat (the
+//! curve sags 2–3 mm there), the toe from heel rise. The
 //! contact point moves continuously along the sole and the curve has a
 //! continuous curvature, so a motion rolled on it has continuous velocities
 //! and accelerations.
@@ -34,7 +35,7 @@ pub(crate) struct Rocker {
     up: Vector3<f64>,
     /// The heel's point at the sole's level on the foot's midline, m.
     heel: Vector3<f64>,
-    /// Heel–metatarsal length L, m.
+    /// Heel–toe length L, m.
     length: f64,
     /// How far the rocker's middle lies below the sole's level, m (its ends
     /// are at the level).
@@ -43,7 +44,7 @@ pub(crate) struct Rocker {
 
 impl Rocker {
     /// The rocker of a foot whose standing orientation is `rot` (world from
-    /// foot), from its heel site to `front` (the metatarsal heads), its sole
+    /// foot), from its heel site to `front` (its toe), its sole
     /// sites `sole` setting the midline; positions in the foot's frame, m.
     pub(crate) fn new(rot: &Matrix3<f64>, heel: Vector3<f64>, front: Vector3<f64>, sole: &[Vector3<f64>]) -> Self {
         let up = rot.transpose() * Vector3::z();
