@@ -23,6 +23,7 @@ import pathlib
 import sys
 
 import numpy as np
+from gait10dof import crossings, read_storage
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 NORM = pathlib.Path(sys.argv[1])
@@ -30,19 +31,6 @@ DATA = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else ROOT / ".." / "shared
 OUT = ROOT / "crates" / "humdyn-cli" / "data" / "normative_walking.csv"
 MASS = 72.6
 PCT = np.arange(0, 101, 2)
-
-
-def read(path):
-    lines = path.read_text().splitlines()
-    start = next(i for i, l in enumerate(lines) if l.strip() == "endheader") + 1
-    names = lines[start].split()
-    rows = np.array([[float(x) for x in l.split()] for l in lines[start + 1 :] if l.strip()])
-    return {n: rows[:, k] for k, n in enumerate(names)}
-
-
-def strikes(t, f, level=20.0):
-    s = f > level
-    return [t[i] for i in range(1, len(t)) if s[i] and not s[i - 1]]
 
 
 def main():
@@ -53,10 +41,10 @@ def main():
         assert np.allclose(a[:, 0], PCT)
         cols[name + "_mean"] = 0.5 * (a[:, 1] + a[:, 2]) / 1000.0
         cols[name + "_sd"] = 0.5 * (a[:, 2] - a[:, 1]) / 1000.0
-    grf = read(DATA / "subject01_walk_grf.mot")
+    grf = read_storage(DATA / "subject01_walk_grf.mot")
     t = grf["time"]
     for side, col in [("right", "ground_force_vy"), ("left", "1_ground_force_vy")]:
-        s = strikes(t, grf[col])
+        s = crossings(t, grf[col])
         a, b = s[0], s[1]
         cols[f"trial_vgrf_{side}"] = np.interp(a + PCT / 100.0 * (b - a), t, grf[col]) / (MASS * 9.81)
     lines = [

@@ -40,25 +40,13 @@ import pathlib
 import sys
 
 import numpy as np
+from gait10dof import crossings, read_storage
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 WHICH = sys.argv[1] if len(sys.argv) > 1 else "walking"
 DATA = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else ROOT / ".." / "shared" / "data" / "opensim-gait10dof"
 NORM = pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else None
 PHASES = np.arange(0.0, 1.0, 0.02)
-
-
-def read(path):
-    lines = path.read_text().splitlines()
-    start = next(i for i, l in enumerate(lines) if l.strip() == "endheader") + 1
-    names = lines[start].split()
-    rows = np.array([[float(x) for x in l.split()] for l in lines[start + 1 :] if l.strip()])
-    return {n: rows[:, k] for k, n in enumerate(names)}
-
-
-def crossings(t, f, up=True, level=20.0):
-    s = (f > level) if up else (f < level)
-    return [t[i] for i in range(1, len(t)) if s[i] and not s[i - 1]]
 
 
 def cycle(t, x, start, end):
@@ -89,8 +77,8 @@ def normative(path):
 
 
 def main():
-    ik = read(DATA / "subject01_walk_IK.mot")
-    grf = read(DATA / "subject01_walk_grf.mot")
+    ik = read_storage(DATA / "subject01_walk_IK.mot")
+    grf = read_storage(DATA / "subject01_walk_grf.mot")
     t = ik["time"]
     hs_r = crossings(grf["time"], grf["ground_force_vy"])
     hs_l = crossings(grf["time"], grf["1_ground_force_vy"])

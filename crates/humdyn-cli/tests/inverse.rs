@@ -7,7 +7,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{data_dir, fails, s, succeeds, tmp};
+use common::{agreement, data_dir, fails, s, succeeds, tmp};
 
 fn read(p: &std::path::Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
@@ -110,22 +110,6 @@ fn bad_input_gets_errors_that_name_it() {
     assert!(!out.join("summary.json").exists(), "nothing written on failure");
 }
 
-/// Pearson's r, the RMS difference, and the ratio of the peak-to-peak
-/// ranges of `ours` and `theirs`.
-fn agreement(ours: &[f64], theirs: &[f64]) -> (f64, f64, f64) {
-    let n = ours.len() as f64;
-    let (ma, mb) = (ours.iter().sum::<f64>() / n, theirs.iter().sum::<f64>() / n);
-    let (mut sab, mut saa, mut sbb, mut se) = (0.0, 0.0, 0.0, 0.0);
-    for (a, b) in ours.iter().zip(theirs) {
-        sab += (a - ma) * (b - mb);
-        saa += (a - ma) * (a - ma);
-        sbb += (b - mb) * (b - mb);
-        se += (a - b) * (a - b);
-    }
-    let range = |x: &[f64]| x.iter().copied().fold(f64::MIN, f64::max) - x.iter().copied().fold(f64::MAX, f64::min);
-    (sab / (saa * sbb).sqrt(), (se / n).sqrt(), range(ours) / range(theirs))
-}
-
 /// The walking trial's ground reactions estimated from its motion alone
 /// against its force plates, the human scaled to the subject, over the
 /// complete gait cycles (first to last heel strike on the plates): the
@@ -163,7 +147,8 @@ fn ground_reactions_from_the_motion_alone_follow_the_plates() {
     for side in ["right", "left"] {
         for (axis, name, min_r, max_rms) in [("z", "vertical", 0.98, 5.0), ("x", "anterior–posterior", 0.90, 3.0)] {
             let c = format!("{side}_force_{axis}");
-            let (r, rms, _) = agreement(&window(csv_column(&ek, &c)), &window(csv_column(&pk, &c)));
+            let a = agreement(&window(csv_column(&ek, &c)), &window(csv_column(&pk, &c)));
+            let (r, rms) = (a.r, a.rms);
             let rms = 100.0 * rms / bw;
             println!("{side} {name} GRF: r {r:.3}, RMS {rms:.2} % BW");
             assert!(r >= min_r && rms <= max_rms, "{c}: r {r}, RMS {rms} % BW");
@@ -178,11 +163,8 @@ fn ground_reactions_from_the_motion_alone_follow_the_plates() {
     {
         for side in ["r", "l"] {
             let c = format!("{joint}_{side}_moment");
-            let theirs = window(csv_column(&pi, &c));
-            let range =
-                theirs.iter().copied().fold(f64::MIN, f64::max) - theirs.iter().copied().fold(f64::MAX, f64::min);
-            let (r, rms, p2p) = agreement(&window(csv_column(&ei, &c)), &theirs);
-            let rms = 100.0 * rms / range;
+            let a = agreement(&window(csv_column(&ei, &c)), &window(csv_column(&pi, &c)));
+            let (r, rms, p2p) = (a.r, a.rms_percent_of_range, a.p2p_ratio);
             println!("{c}: r {r:.3}, RMS {rms:.1} % of range, peak-to-peak ratio {p2p:.3}");
             assert!(r >= min_r && rms <= max_rms && (p2p - 1.0).abs() <= ratio, "{c}: r {r}, RMS {rms} %, p2p {p2p}");
         }

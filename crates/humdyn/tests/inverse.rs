@@ -49,18 +49,8 @@ fn subject_model_reproduces_opensim_inverse_dynamics() {
 
 /// Pearson correlation and RMS difference as % of the reference's range.
 fn agreement(ours: &[f64], theirs: &[f64]) -> (f64, f64) {
-    let n = ours.len() as f64;
-    let (ma, mb) = (ours.iter().sum::<f64>() / n, theirs.iter().sum::<f64>() / n);
-    let (mut sab, mut saa, mut sbb, mut se) = (0.0, 0.0, 0.0, 0.0);
-    for (a, b) in ours.iter().zip(theirs) {
-        sab += (a - ma) * (b - mb);
-        saa += (a - ma) * (a - ma);
-        sbb += (b - mb) * (b - mb);
-        se += (a - b) * (a - b);
-    }
-    let range =
-        theirs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - theirs.iter().cloned().fold(f64::INFINITY, f64::min);
-    (sab / (saa * sbb).sqrt(), 100.0 * (se / n).sqrt() / range)
+    let a = common::agreement(ours, theirs);
+    (a.r, a.rms_percent_of_range)
 }
 
 const LEG_MOMENTS: [&str; 6] = [
@@ -143,6 +133,17 @@ fn ground_reactions_estimated_from_the_motion_follow_the_plates() {
     let (estimated, _) =
         humdyn::inverse::trial::human_trial(&model, &fit, &motion, Ground::Estimated(None), filter, vec![], None)
             .expect("estimated");
+    // the residual's figures recomputed over all the frames from the root's
+    // reaction columns are the solver's own
+    let all = estimated.crop(0..estimated.reactions.rows.len());
+    for (a, b) in [
+        (all.residuals.force_rms, estimated.residuals.force_rms),
+        (all.residuals.force_peak, estimated.residuals.force_peak),
+        (all.residuals.moment_rms, estimated.residuals.moment_rms),
+        (all.residuals.moment_peak, estimated.residuals.moment_peak),
+    ] {
+        assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "cropped residual {a} against the solver's {b}");
+    }
     // vertical forces (world z) of each foot
     for side in ["right", "left"] {
         let m = measured.kinetics.column(&format!("{side}_force_z")).unwrap();

@@ -18,15 +18,16 @@ fn walking_model() -> humdyn::model::Model {
     human(&o).expect("human")
 }
 
-#[test]
-fn a_planted_walk_keeps_the_supporting_foot_still_and_its_hip_vaults() {
-    let model = walking_model();
+/// Two strides of the gait pattern at 1.2 m/s and 110 steps/min, the pelvis
+/// tilted 10° forward, planted at 200 frames per second with 10 % double
+/// support: the frame times and the planted frames.
+fn planted_gait(model: &humdyn::model::Model) -> (Vec<f64>, humdyn::motion::Planted) {
     let gait = GaitPattern::new(&GaitParameters::from_speed_cadence(1.2, 110.0)).unwrap();
     let idx = |j: &str| model.idx_q(model.joint_index(j).unwrap());
     let times: Vec<f64> = (0..=(2.0 * gait.stride_time() * 200.0) as usize).map(|k| k as f64 / 200.0).collect();
     let (mut g, mut gd, mut gdd) = ([0.0; 6], [0.0; 6], [0.0; 6]);
     let p = plant(
-        &model,
+        model,
         &times,
         0.0,
         |t, q| {
@@ -43,6 +44,13 @@ fn a_planted_walk_keeps_the_supporting_foot_still_and_its_hip_vaults() {
         0.1 * gait.stride_time(),
     )
     .unwrap();
+    (times, p)
+}
+
+#[test]
+fn a_planted_walk_keeps_the_supporting_foot_still_and_its_hip_vaults() {
+    let model = walking_model();
+    let (times, p) = planted_gait(&model);
     let h = &p.support_hip_height;
     let (lo, hi) = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let x: Vec<f64> = p.qs.iter().map(|q| q[0]).collect();
@@ -61,29 +69,8 @@ fn a_planted_walk_keeps_the_supporting_foot_still_and_its_hip_vaults() {
 #[test]
 fn the_supporting_foot_rolls_without_slipping_and_the_placed_motion_has_no_kinks() {
     let model = walking_model();
-    let gait = GaitPattern::new(&GaitParameters::from_speed_cadence(1.2, 110.0)).unwrap();
-    let idx = |j: &str| model.idx_q(model.joint_index(j).unwrap());
     let dt = 1.0 / 200.0;
-    let times: Vec<f64> = (0..=(2.0 * gait.stride_time() / dt) as usize).map(|k| k as f64 * dt).collect();
-    let (mut g, mut gd, mut gdd) = ([0.0; 6], [0.0; 6], [0.0; 6]);
-    let p = plant(
-        &model,
-        &times,
-        0.0,
-        |t, q| {
-            gait.eval(t, &mut g, &mut gd, &mut gdd)?;
-            for (k, s) in ["r", "l"].iter().enumerate() {
-                q[idx(&format!("hip_{s}"))] = -g[3 * k];
-                q[idx(&format!("knee_{s}"))] = g[3 * k + 1];
-                q[idx(&format!("ankle_{s}"))] = -g[3 * k + 2];
-            }
-            tilt(q, 10f64.to_radians());
-            Ok(())
-        },
-        |t| Some(usize::from((t / gait.stride_time()).fract() >= 0.5)),
-        0.1 * gait.stride_time(),
-    )
-    .unwrap();
+    let (times, p) = planted_gait(&model);
     let mut data = model.data();
     let mut site = |q: &[f64], name: &str| {
         humdyn::algorithms::forward_kinematics(&model, &mut data, q).unwrap();

@@ -156,6 +156,24 @@ fn comparison_outputs(c: &Comparison, path: &Path) -> Result<(serde_json::Value,
     Ok((json!({"reference": path.display().to_string(), "columns": columns}), svg))
 }
 
+/// The root residual's figures, each key after `prefix`: its force's RMS
+/// and peak in N and % of the body weight, its moment's in N·m and N·m per
+/// kg of `mass`.
+pub(crate) fn residual_figures(r: &humdyn::inverse::Residuals, mass: f64, prefix: &str) -> serde_json::Value {
+    let bw = r.body_weight;
+    let figures = [
+        ("force_rms_n", r.force_rms),
+        ("force_peak_n", r.force_peak),
+        ("force_rms_percent_bw", 100.0 * r.force_rms / bw),
+        ("force_peak_percent_bw", 100.0 * r.force_peak / bw),
+        ("moment_rms_nm", r.moment_rms),
+        ("moment_peak_nm", r.moment_peak),
+        ("moment_rms_nm_per_kg", r.moment_rms / mass),
+        ("moment_peak_nm_per_kg", r.moment_peak / mass),
+    ];
+    serde_json::Value::Object(figures.iter().map(|(k, v)| (format!("{prefix}{k}"), json!(v))).collect())
+}
+
 fn write_outputs(a: &Args, filter: Filter, trial: &Trial, comparison: Option<&(String, String)>) -> Result<()> {
     let (s, model, mass, notes) = (&trial.solution, &trial.model, trial.mass, &trial.notes);
     let report: String = trial.import_notes.iter().map(|n| format!("{n}\n")).collect();
@@ -192,14 +210,7 @@ fn write_outputs(a: &Args, filter: Filter, trial: &Trial, comparison: Option<&(S
             (None, GroundKind::Estimated) => json!({"kind": "estimated", "note": "no force plates: ground reactions estimated from the motion (sole points that carry by their height and speed; each frame one convex share with the centres of pressure in the soles, friction cones and least leg-joint effort)"}),
             _ => json!({"kind": "none", "note": "no force plates: the root residual carries the whole ground reaction"}),
         },
-        "residual": {
-            "force_rms_n": r.force_rms,
-            "force_peak_n": r.force_peak,
-            "force_rms_percent_bw": 100.0 * r.force_rms / bw,
-            "force_peak_percent_bw": 100.0 * r.force_peak / bw,
-            "moment_rms_nm": r.moment_rms,
-            "moment_peak_nm": r.moment_peak,
-        },
+        "residual": residual_figures(r, mass, ""),
         "notes": notes,
         "outputs": files.iter().map(|(n, _)| *n).chain(["summary.json"]).collect::<Vec<_>>(),
     });

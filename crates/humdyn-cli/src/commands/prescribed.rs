@@ -1,9 +1,11 @@
 //! `humdyn run` of a scenario with a prescribed motion (`[motion]`): the
-//! motion placed on the ground with the supporting foot planted, its
+//! motion placed on the ground (the supporting foot rolling, the legs closed
+//! on the ground in double support; one cycle of lead-in and lead-out), its
 //! inverse dynamics with the ground reactions estimated, and the results a
 //! person reads — `timeseries.csv`/`.sto`, `summary.json` with the key
-//! figures and the stated outcome checked, the figures, and the scene with
-//! its report.
+//! figures and the stated outcome checked, the figures (with the kinetics
+//! over normal walking, [`crate::normative`]), and the scene with its
+//! report.
 
 use super::outcome::{self, Checked};
 use crate::output::{print_stdout, sto_text, write_set};
@@ -152,8 +154,8 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
 }
 
 /// The inverse dynamics of the planted motion (filtered at 6 Hz), the
-/// ground reactions estimated: the supporting foot carries them (both feet
-/// share them in double support), on a still ground at height 0.
+/// ground reactions estimated from the motion ([`EstimateSettings`]) on a
+/// still ground at height 0.
 fn inverse_dynamics(model: &Model, planted: &Planted, source: &str) -> Result<Solution> {
     let table =
         humdyn::inverse::human::human_motion_table(model, &planted.times, &planted.qs).map_err(anyhow::Error::msg)?;
@@ -227,7 +229,6 @@ fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, mass:
         .map(|(l, _)| *l)
         .fold(0.0, f64::max);
     let (hlo, hhi) = gait.hip;
-    let res = &sol.residuals;
     let mut figures = json!({
         "forward_speed_m_per_s": gait.speed,
         "support_hip_height_min_m": hlo,
@@ -240,17 +241,12 @@ fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, mass:
         "support_foot_max_lift_m": planted.max_support_lift(),
         "support_foot_lift_before_heel_rise_m": before_heel_rise,
         "swing_foot_max_penetration_m": planted.penetration.iter().cloned().fold(0.0, f64::max),
-        "root_residual_force_rms_n": res.force_rms,
-        "root_residual_force_peak_n": res.force_peak,
-        "root_residual_force_rms_percent_bw": 100.0 * res.force_rms / weight,
-        "root_residual_force_peak_percent_bw": 100.0 * res.force_peak / weight,
-        "root_residual_moment_rms_nm": res.moment_rms,
-        "root_residual_moment_peak_nm": res.moment_peak,
-        "root_residual_moment_rms_nm_per_kg": res.moment_rms / mass,
-        "root_residual_moment_peak_nm_per_kg": res.moment_peak / mass,
     });
-    if let Some(f) = figures.as_object_mut() {
+    if let (Some(f), Value::Object(residual)) =
+        (figures.as_object_mut(), super::inverse::residual_figures(&sol.residuals, mass, "root_residual_"))
+    {
         f.extend(moments);
+        f.extend(residual);
     }
     figures
 }

@@ -3,8 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
+#[path = "../../../humdyn/tests/common/agreement.rs"]
+mod agreement;
 #[path = "../../../humdyn/tests/common/data.rs"]
 mod data;
+#[allow(unused_imports)] // each test binary uses some of the helpers
+pub use agreement::agreement;
 #[allow(unused_imports)] // each test binary uses some of the helpers
 pub use data::{data_dir, in_ci};
 use std::process::{Command, Output};

@@ -60,6 +60,7 @@
 //! # or one cycle of key frames of the model's coordinates (Model::q_names):
 //! # keyframes = { period = 1.2, times = [0.0, 0.3, 0.6, 0.9], degrees = true,
 //! #               coordinates = { hip_r_1x = [...], knee_r = [...] } }
+//! # (besides the model's coordinates: pelvis_tilt, pelvis_obliquity, pelvis_rotation)
 //! pelvis_tilt = 10.0        # degrees, anterior
 //! cycles = 1
 //! right_support = [0.0, 0.5]   # the part of each cycle the right leg supports
@@ -100,7 +101,8 @@
 //!
 //! A prescribed motion is replayed on the Euler-angle, rigid-spine human
 //! body (`variants = ["euler", "rigid-spine"]`), placed on the ground with
-//! its supporting foot planted (`motion::planted`); `[simulation] rate`
+//! its supporting foot rolling and both legs closed on the ground in double
+//! support (`motion::planted`); `[simulation] rate`
 //! sets its frames per second and `duration` is the motion's (cycles ×
 //! period). `humdyn run` writes `timeseries.csv`/`.sto` and `summary.json`
 //! with the key figures and each check's value and verdict.

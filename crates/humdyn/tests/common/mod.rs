@@ -2,10 +2,13 @@
 //! states.
 #![allow(dead_code)]
 
+mod agreement;
 pub mod bodies;
 mod data;
 pub mod skeleton;
 
+#[allow(unused_imports)] // each test binary uses some of the helpers
+pub use agreement::{Agreement, agreement};
 #[allow(unused_imports)] // each test binary uses some of the helpers
 pub use data::{data_dir, in_ci};
 
