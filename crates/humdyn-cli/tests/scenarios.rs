@@ -9,9 +9,9 @@ mod common;
 use common::{fails, s, succeeds, tmp};
 
 /// The checks of the walking scenarios that the prescribed motions do not
-/// meet yet: the heel strike and the frontal plane ask the root for outside
-/// help (issue 16 is open on these; the values are in the run's summary and
-/// in docs/motion.md). Every other check of every shipped scenario must be
+/// meet yet: the heel strike and the sagittal plane ask the root for
+/// outside help (issue 16 is open on these; the values are in the run's
+/// summary and in docs/motion.md). Every other check of every shipped scenario must be
 /// met, and each of these must still be checked and reported.
 const KNOWN_GAPS: &[(&str, &[&str])] = &[
     (
@@ -124,6 +124,34 @@ fn the_square_dance_walking_step_checks_the_kinetics_of_walking() {
         "the gait figure's legend and axis"
     );
     assert!(std::fs::read_to_string(out.join("report.html")).unwrap().contains("Gait kinetics"));
+}
+
+/// The RMS of column `name` of the `timeseries.csv` in `dir`.
+fn column_rms(dir: &std::path::Path, name: &str) -> f64 {
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let k = lines.next().unwrap().split(',').position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let v: Vec<f64> = lines.map(|l| l.split(',').nth(k).unwrap().parse().unwrap()).collect();
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+#[test]
+fn balancing_the_walk_sideways_takes_the_frontal_residual_off_the_root_and_keeps_the_feet_down() {
+    // the shipped walk (balanced) against the same walk with `balance = false`
+    let text = std::fs::read_to_string(common::repo().join("scenarios/walking.toml")).unwrap();
+    assert!(!text.contains("balance ="), "the shipped walk takes the default");
+    let dir = tmp("balance");
+    std::fs::create_dir_all(&dir).unwrap();
+    let off = dir.join("off.toml");
+    std::fs::write(&off, text.replace("\n[motion]\n", "\n[motion]\nbalance = false\n")).unwrap();
+    let (on_out, off_out) = (dir.join("on"), dir.join("off"));
+    succeeds(&["run", "scenarios/walking.toml", "-o", s(&on_out)]);
+    succeeds(&["run", s(&off), "-o", s(&off_out)]);
+    let (on, off) = (column_rms(&on_out, "root_residual_mx"), column_rms(&off_out, "root_residual_mx"));
+    assert!(on < 0.5 * off, "frontal residual moment RMS {on:.1} N·m balanced, {off:.1} N·m not");
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(on_out.join("summary.json")).unwrap()).unwrap();
+    let lift = summary["figures"]["support_foot_lift_before_heel_rise_m"].as_f64().unwrap();
+    assert!(lift <= 0.01, "the balanced walk's supporting foot lifts {lift} m");
 }
 
 #[test]

@@ -42,6 +42,7 @@ fn planted_gait(model: &humdyn::model::Model) -> (Vec<f64>, humdyn::motion::Plan
         },
         |t| Some(usize::from((t / gait.stride_time()).fract() >= 0.5)),
         0.1 * gait.stride_time(),
+        true,
     )
     .unwrap();
     (times, p)

@@ -16,13 +16,11 @@
 //! μ = [`ACCELERATION_WEIGHT`]: 3.2 mm off the reference weigh as much as
 //! 1 m/s² of acceleration added to the reference's. The legs on
 //! the ground are then shortened by inverse kinematics where the root runs
-//! lower than they reach. Solved with Clarabel (a banded quadratic program,
-//! one variable per frame).
+//! lower than they reach. Solved as a banded least-squares problem, one
+//! variable per frame ([`super::lsq`]).
 
 use super::MotionError;
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-use std::collections::BTreeMap;
+use super::lsq::{Row, second_difference, solve};
 
 /// μ of the module notes, s⁴: (3.2 mm / (1 m/s²))².
 pub const ACCELERATION_WEIGHT: f64 = 1e-5;
@@ -34,50 +32,14 @@ pub(crate) fn root_height(target: &[f64], weight: &[f64], ceiling: &[f64], dt: f
     if n < 3 {
         return Ok(target.iter().zip(ceiling).map(|(z, c)| z.min(*c)).collect());
     }
-    // P (upper triangle) and q of ½ xᵀPx + qᵀx: the objective times two
-    let mut upper: BTreeMap<(usize, usize), f64> = BTreeMap::new();
-    // in the departure e = R − z*: ½ eᵀPe, and R = z* + e after
-    for (f, w) in weight.iter().enumerate() {
-        *upper.entry((f, f)).or_default() += 2.0 * w;
+    // in the departure e = R − z*, and R = z* + e after
+    let mut rows: Vec<Row> =
+        weight.iter().enumerate().map(|(f, &w)| Row { entries: vec![(f, 1.0)], target: 0.0, weight: w }).collect();
+    for f in 1..n - 1 {
+        rows.push(Row { entries: second_difference(f, dt, 1.0).to_vec(), target: 0.0, weight: ACCELERATION_WEIGHT });
     }
-    let k = 2.0 * ACCELERATION_WEIGHT / dt.powi(4);
-    for r in 0..n - 2 {
-        let d = [(r, 1.0), (r + 1, -2.0), (r + 2, 1.0)];
-        for &(i, a) in &d {
-            for &(j, b) in &d {
-                if i <= j {
-                    *upper.entry((j, i)).or_default() += k * a * b;
-                }
-            }
-        }
-    }
-    let q = vec![0.0; n];
     // e_f ≤ c_f − z*_f
     let room: Vec<f64> = ceiling.iter().zip(target).map(|(c, z)| c - z).collect();
-    // CSC by columns: the map's keys are (column, row), ordered
-    let mut colptr = vec![0usize; n + 1];
-    let (mut rowval, mut nzval) = (vec![], vec![]);
-    for (&(col, row), &v) in &upper {
-        colptr[col + 1] += 1;
-        rowval.push(row);
-        nzval.push(v);
-    }
-    for c in 0..n {
-        colptr[c + 1] += colptr[c];
-    }
-    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
-    let a = CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), vec![1.0; n]);
-    let cones = [SupportedConeT::NonnegativeConeT(n)];
-    let settings =
-        DefaultSettingsBuilder::default().verbose(false).max_iter(500).build().expect("valid solver settings");
-    let failed = |status: String| MotionError::Height { frames: n, status };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &room, &cones, settings).map_err(|e| failed(format!("{e:?}")))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            // the solver's interior point may sit a hair above a ceiling
-            Ok(solver.solution.x.iter().zip(target).zip(ceiling).map(|((e, z), c)| (z + e).min(*c)).collect())
-        }
-        status => Err(failed(format!("{status:?}"))),
-    }
+    let e = solve(n, &rows, &room).map_err(|status| MotionError::Height { frames: n, status })?;
+    Ok(e.iter().zip(target).map(|(e, z)| z + e).collect())
 }

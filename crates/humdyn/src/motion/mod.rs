@@ -17,6 +17,9 @@
 //!   ground, its supporting foot rolling, both legs closed on the ground in
 //!   double support;
 //! - `rocker`: the smooth heel–toe sole a foot rolls on;
+//! - `balance`: residual reduction, the placed root moved sideways until
+//!   the zero-moment point lies in the support;
+//! - `lsq`: the sparse least-squares problems of the placing (Clarabel);
 //! - `height`: the root's height over a placed motion, the smoothest that
 //!   asks no leg on the ground to be longer than its angles make it;
 //! - `prescribed`: a scenario's prescribed motion (gait pattern or key
@@ -46,10 +49,12 @@
 //! (lengths, finiteness, strictly increasing times) and returns a
 //! [`MotionError`] naming the argument rather than panicking.
 
+mod balance;
 mod filter;
 mod gait;
 mod height;
 mod keyframes;
+mod lsq;
 mod markers;
 mod planted;
 mod prescribed;
@@ -234,6 +239,16 @@ pub enum MotionError {
         "placing the motion on the ground: the root's height over {frames} frames found no solution (the solver's status: {status})"
     )]
     Height {
+        /// The number of frames.
+        frames: usize,
+        /// The solver's status.
+        status: String,
+    },
+    /// The root's balance over a placed motion found no solution.
+    #[error(
+        "placing the motion on the ground: balancing the root's path over {frames} frames found no solution (the solver's status: {status})"
+    )]
+    Balance {
         /// The number of frames.
         frames: usize,
         /// The solver's status.

@@ -37,15 +37,22 @@
 //! over [`FADE`]. What the correction cannot reach (the knee at its
 //! straight limit) is recorded as the feet's distance from the ground.
 //!
+//! **Balance.** Where asked, the root's path is then moved sideways, by the
+//! least smooth change, until the ground can carry the motion
+//! ([`super::balance`]): each pass closes the legs on the ground again,
+//! and is taken whole, halved or quartered, the first that lifts no foot
+//! on the ground more than [`TOUCH`] (or than it was before).
+//!
 //! The height of the supporting leg (seed notes: "the vertical position of
 //! the stance leg's hip joint") is recorded with each frame.
 
 use super::MotionError;
+use super::balance::{MARGIN, Zmp, nearest_in_support};
 use super::rocker::Rocker;
 use crate::Data;
 use crate::algorithms::forward_kinematics;
 use crate::model::Model;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
 /// The most a heel strike waits for the new foot to reach the ground, as a
 /// fraction of the double support.
@@ -54,6 +61,10 @@ const STRIKE_DELAY: f64 = 0.6;
 /// The weight of the reference height in double support, against 1 in
 /// single support ([`super::height`]).
 const DOUBLE_WEIGHT: f64 = 0.05;
+
+/// How close to the ground a sole site of a foot on the ground must be to
+/// bear load in the balance's support ([`super::balance`]), m.
+pub const TOUCH: f64 = 0.01;
 
 /// How long the trailing leg's correction takes to fade after toe-off, s.
 pub const FADE: f64 = 0.1;
@@ -117,7 +128,8 @@ impl Planted {
 /// entry; the root position it writes is ignored); `support(t)` says which
 /// foot supports (0 right, 1 left), or `None` to take the lower;
 /// `double_support` (s) is how long both feet stay on the ground after each
-/// change of support. `times` must be equally spaced.
+/// change of support; `balance` moves the root sideways until the ground
+/// can carry the motion (module notes). `times` must be equally spaced.
 pub fn plant(
     model: &Model,
     times: &[f64],
@@ -125,6 +137,7 @@ pub fn plant(
     mut joints: impl FnMut(f64, &mut [f64]) -> Result<(), MotionError>,
     support: impl Fn(f64) -> Option<usize>,
     double_support: f64,
+    balance: bool,
 ) -> Result<Planted, MotionError> {
     let sites = Sites::find(model)?;
     let mut data = model.data();
@@ -148,7 +161,52 @@ pub fn plant(
     let start = Vector3::new(sites.standing[sites.iq], sites.standing[sites.iq + 1], 0.0);
     let path = RootPath::new(&walk, start)?;
     // pass 3: the legs closed on the ground in double support, and the
-    // trailing leg's correction fading after toe-off
+    // trailing leg's correction fading after toe-off; then the balance's
+    // passes (super::balance), each moving the root and closing again
+    let mut offsets = vec![Vector2::zeros(); times.len()];
+    let (mut out, mut soles) = place(model, &sites, &mut data, &kin, &path, &offsets, times, ground)?;
+    if balance {
+        let travel = path.root.last().map_or(Vector3::zeros(), |r| r - path.root[0]).xy();
+        let sideways = if travel.norm() > 1e-3 { Vector2::new(-travel.y, travel.x).normalize() } else { Vector2::y() };
+        // a pass may not lift a foot on the ground further than this
+        let most = out.max_support_lift().max(TOUCH);
+        'passes: for _ in 0..super::balance::PASSES {
+            let zmp = Zmp::of(model, &out.qs, dt, ground)?;
+            let targets: Vec<Vector2<f64>> =
+                zmp.points.iter().zip(&soles).map(|(p, s)| nearest_in_support(s, *p, MARGIN)).collect();
+            let step = zmp.correction(&targets, &offsets, sideways, dt)?;
+            // the whole step, or half, or a quarter: the first that keeps
+            // the feet on the ground
+            for scale in [1.0, 0.5, 0.25] {
+                let tried: Vec<Vector2<f64>> = offsets.iter().zip(&step).map(|(o, d)| o + d * scale).collect();
+                let (placed, support) = place(model, &sites, &mut data, &kin, &path, &tried, times, ground)?;
+                if placed.max_support_lift() <= most {
+                    (out, soles, offsets) = (placed, support, tried);
+                    continue 'passes;
+                }
+            }
+            break;
+        }
+    }
+    Ok(out)
+}
+
+/// Pass 3 of [`plant`]: the frames of `kin` with the root on `path` moved
+/// horizontally by `offsets` (m), every leg on the ground closed on its
+/// ground point and the trailing leg's correction fading after toe-off;
+/// with each frame's support: the sole sites (and rocker contacts) of the
+/// feet on the ground within [`TOUCH`] of it, world x and y.
+#[allow(clippy::too_many_arguments)]
+fn place(
+    model: &Model,
+    sites: &Sites,
+    data: &mut Data,
+    kin: &[Kin],
+    path: &RootPath,
+    offsets: &[Vector2<f64>],
+    times: &[f64],
+    ground: f64,
+) -> Result<(Planted, Vec<Support>), MotionError> {
     let mut out = Planted {
         times: times.to_vec(),
         qs: vec![],
@@ -159,9 +217,10 @@ pub fn plant(
         support_pitch: vec![],
         double_support: vec![],
     };
+    let mut soles = Vec::with_capacity(kin.len());
     let mut fading: Option<Fading> = None;
     for (f, k) in kin.iter().enumerate() {
-        let root = path.root[f];
+        let root = path.root[f] + Vector3::new(offsets[f].x, offsets[f].y, 0.0);
         let mut q = k.q.clone();
         q[sites.iq] = root.x;
         q[sites.iq + 1] = root.y;
@@ -178,7 +237,7 @@ pub fn plant(
         for &(leg, target) in &closing {
             let shift = target - root;
             if shift.norm() > 1e-7 {
-                let miss = sites.close(model, &mut data, &mut q, leg, shift, k.feet[leg].theta);
+                let miss = sites.close(model, data, &mut q, leg, shift, k.feet[leg].theta);
                 lift = lift.max(miss);
             }
         }
@@ -195,15 +254,16 @@ pub fn plant(
                 fading = None;
             }
         }
-        let swing_low = sites.lowest_after(model, &mut data, &q, &on_ground)?;
+        let swing_low = sites.lowest_after(model, data, &q, &on_ground)?;
         out.penetration.push((ground - swing_low).max(0.0));
         out.support_lift.push(lift);
         out.support_pitch.push(k.feet[foot].theta);
         out.support_hip_height.push(path.hip[f] + root.z - ground);
         out.double_support.push(path.double[f].is_some());
+        soles.push(sites.support(model, data, &q, &on_ground, ground)?);
         out.qs.push(q);
     }
-    Ok(out)
+    Ok((out, soles))
 }
 
 /// The refusal of a model that is not a humdyn human body (`what` it
@@ -215,6 +275,10 @@ fn missing(what: String) -> MotionError {
         expected: format!("a humdyn human body ({what} missing)"),
     }
 }
+
+/// One frame's support: the points of the feet on the ground that bear
+/// load, world x and y (m).
+type Support = Vec<Vector2<f64>>;
 
 /// A trailing leg's correction fading after toe-off.
 struct Fading {
@@ -355,6 +419,34 @@ impl Sites {
         }
         forward_kinematics(model, data, q).map_err(|_| missing("a valid configuration".into()))?;
         Ok((0..2).filter(|k| !on_ground[*k]).map(|k| self.lowest(model, data, k)).fold(f64::INFINITY, f64::min))
+    }
+
+    /// The support of configuration `q`: the sole sites of the feet
+    /// `on_ground` within [`TOUCH`] of the `ground`, and each such foot's
+    /// rocker contact, world x and y (m).
+    fn support(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        on_ground: &[bool; 2],
+        ground: f64,
+    ) -> Result<Support, MotionError> {
+        forward_kinematics(model, data, q).map_err(|_| missing("a valid configuration".into()))?;
+        let mut points = vec![];
+        for k in (0..2).filter(|&k| on_ground[k]) {
+            for &f in &self.soles[k] {
+                let fr = &model.frames()[f];
+                let p = (data.placement(fr.body) * &fr.placement).trans;
+                if p.z - ground < TOUCH {
+                    points.push(p.xy());
+                }
+            }
+            let x = data.placement(self.feet[k]);
+            let (theta, _) = self.rockers[k].pitch(&x.rot);
+            points.push(x.act_point(&self.rockers[k].contact(theta).0).xy());
+        }
+        Ok(points)
     }
 
     /// Moves leg `leg`'s foot by `shift` (world, m) in configuration `q`,

@@ -46,6 +46,9 @@ pub struct PrescribedMotion {
     /// The double support after each change of supporting foot, as a
     /// fraction of the cycle.
     pub double_support: f64,
+    /// Whether the root's path is balanced over the feet
+    /// ([`super::planted`]'s residual reduction).
+    pub balance: bool,
 }
 
 impl PrescribedMotion {
@@ -145,6 +148,7 @@ impl PrescribedMotion {
             },
             |t| Some(self.support(t)),
             self.double_support * self.period(),
+            self.balance,
         )
     }
 }

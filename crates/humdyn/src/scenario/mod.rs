@@ -65,6 +65,7 @@
 //! cycles = 1
 //! right_support = [0.0, 0.5]   # the part of each cycle the right leg supports
 //! double_support = 0.15     # both feet down after each change of support, fraction of the cycle
+//! balance = true            # the root's path moved so that the ground can carry the motion (residual reduction)
 //!
 //! [actuation]               # joint torques from a tracking controller (sim::Tracking)
 //! law = "computed-torque"   # or "pd" (with stiffness, N·m/rad, and damping, N·m·s/rad)

@@ -444,6 +444,7 @@ fn prescribed(model: &Model, m: &MotionSpec) -> Result<PrescribedMotion, SpecErr
         cycles: m.cycles,
         right_support: m.right_support,
         double_support: m.double_support,
+        balance: m.balance,
     })
 }
 

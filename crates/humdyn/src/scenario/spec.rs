@@ -69,6 +69,14 @@ pub struct MotionSpec {
     /// fraction of the cycle (default 0.15).
     #[serde(default = "default_double_support")]
     pub double_support: f64,
+    /// Whether the root's path is balanced over the feet (residual
+    /// reduction, [`crate::motion`]'s balance; default true).
+    #[serde(default = "default_balance")]
+    pub balance: bool,
+}
+
+fn default_balance() -> bool {
+    true
 }
 
 fn default_double_support() -> f64 {
