@@ -15,7 +15,7 @@
 //! - [`human`]: OpenSim gait coordinates replayed on the human body;
 //! - [`trial`]: a motion table on an OpenSim model or the human body;
 //! - `map`: from a motion's columns to the model's state, and back;
-//! - `solve`: the frame loop ([`solve`]) and its outputs ([`Solution`]);
+//! - `solve`: the frame loop ([`solve()`]) and its outputs ([`Solution`]);
 //! - `compare`: the results against another tool's, column by column;
 //! - `error`: why inverse dynamics could not be run.
 

@@ -47,7 +47,7 @@ pub struct PrescribedMotion {
     /// fraction of the cycle.
     pub double_support: f64,
     /// Whether the root's path is balanced over the feet
-    /// ([`super::planted`]'s residual reduction).
+    /// ([`plant`]'s residual reduction).
     pub balance: bool,
 }
 

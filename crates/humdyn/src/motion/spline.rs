@@ -266,7 +266,7 @@ fn natural_moments(t: &[f64], y: &[f64]) -> Vec<f64> {
     m
 }
 
-/// Knot second derivatives of the periodic cubic spline (y[n−1] == y[0]).
+/// Knot second derivatives of the periodic cubic spline (y\[n−1\] == y\[0\]).
 fn periodic_moments(t: &[f64], y: &[f64]) -> Vec<f64> {
     let n = t.len();
     let k = n - 1; // unknowns M_0..M_{k−1}, M_k = M_0
