@@ -273,3 +273,55 @@ rate = 200.0
     assert!(names.contains(&"bar"), "the grip takes part of the impulse: {names:?}");
     assert!(stats["max_constraint_drift"].as_f64().unwrap() < 1e-6);
 }
+
+/// The reproducer of the body-coordinate BDF's collapse: on the 55-dof
+/// human with springs undamped and no limits, from random states 1, 3 and
+/// 5, Gear's method at rtol 1e-10 stopped at t = 0.087, 0.030 and 0.174 s
+/// with steps of 1e-15 s (the Newton test weighed the multipliers'
+/// round-off, of order ε/h², as if it were the iteration diverging). It
+/// now runs through, and agrees with the reduced formulation under RK45.
+#[test]
+fn gears_method_in_body_coordinates_runs_through_the_states_where_its_steps_collapsed() {
+    let model = tmp("collapse_human.toml");
+    succeeds(&["model", "human", "--height", "1.75", "--mass", "70", "--sex", "male", "-o", s(&model)]);
+    for seed in ["1", "3", "5"] {
+        let mut runs = vec![];
+        for (formulation, integrator) in [("body", "bdf"), ("reduced", "rk45")] {
+            let out = tmp(&format!("collapse_{seed}_{formulation}.csv"));
+            succeeds(&[
+                "simulate",
+                s(&model),
+                "--formulation",
+                formulation,
+                "--integrator",
+                integrator,
+                "--rtol",
+                "1e-10",
+                "--atol",
+                "1e-12",
+                "--rate",
+                "100",
+                "--no-damping",
+                "--no-limits",
+                "--random-initial",
+                seed,
+                "--duration",
+                "0.5",
+                "-o",
+                s(&out),
+            ]);
+            runs.push(read_csv(&out));
+        }
+        let (header, body) = &runs[0];
+        let (_, reduced) = &runs[1];
+        assert_eq!(body.len(), 51, "seed {seed}: 0.5 s at 100 Hz");
+        for c in ["com_x", "com_y", "com_z"] {
+            let k = header.iter().position(|h| h == c).unwrap();
+            let worst = body.iter().zip(reduced).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-6, "seed {seed}: {c} differs by {worst} m");
+        }
+        let e = header.iter().position(|h| h == "total_energy").unwrap();
+        let drift = body.iter().map(|r| (r[e] - body[0][e]).abs()).fold(0.0, f64::max) / body[0][e].abs();
+        assert!(drift < 1e-7, "seed {seed}: energy drifts by {drift} (relative)");
+    }
+}

@@ -17,8 +17,16 @@
 //! error test and the order and step selection with their estimates
 //! multiplied by `h`, as Brenan, Campbell & Petzold (§5.4.3) prescribe for
 //! index-2 variables (an index-2 variable is determined to O(1/h) of the
-//! others' accuracy), or not at all ([`AlgebraicErrors::Excluded`]); they
-//! stay in the Newton convergence test with their plain weights. The first
+//! others' accuracy), or not at all ([`AlgebraicErrors::Excluded`]). The
+//! Newton convergence test weighs them plainly, but where it finds the
+//! iteration diverging (or undecided at its last iteration), the same
+//! test in the error test's weights decides: at small steps the iteration
+//! matrix of an index-2 system has a condition number of order 1/h² and the
+//! multipliers' corrections carry round-off of order ε/h²; judged on their
+//! plain weights alone the iteration fails on that noise, each failure
+//! quarters the step, and no step converges again (the 55-dof human in
+//! body coordinates at rtol 1e-10 stopped at steps of 1e-15 s from 10 of 24
+//! random states; now from none of 48). The first
 //! step is sized from an estimate of `ÿ` (see `start`), so that start-up
 //! does not reach the tiny steps at which an index-2 iteration matrix is
 //! too ill-conditioned to converge.
@@ -541,34 +549,34 @@ impl Bdf {
     /// residual is in `delta`: converged when the correction is negligible
     /// beside `pnorm = ‖y⁽⁰⁾‖` or the estimated remaining error
     /// `ρ/(1−ρ) ‖δ‖` is at most 0.33; diverged at a non-finite correction,
-    /// a rate above 0.9, or the iteration limit.
+    /// a rate above 0.9, or the iteration limit — unless, where these
+    /// norms (plain weights) say diverged, or undecided at the limit, the
+    /// same test in the error test's weights says converged (the module
+    /// notes).
     fn newton<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, pnorm: f64) -> Newton {
         self.e.fill(0.0);
         let mut m = 0usize;
-        let mut oldnrm = 1.0;
+        // the test in the plain weights, and the same in the error test's
+        let mut plain = Convergence { first: 1.0, rate_factor: self.s };
+        let mut scaled = plain;
         loop {
             self.stats.newton_iterations += 1;
-            let delnrm = self.newton_correction();
+            let (delnrm, delnrm_scaled) = self.newton_correction();
             if !delnrm.is_finite() {
                 return Newton::Diverged;
             }
-            if delnrm <= 100.0 * f64::EPSILON * pnorm {
-                return Newton::Converged;
-            }
-            if m > 0 {
-                let rate = (delnrm / oldnrm).powf(1.0 / m as f64);
-                if rate > 0.9 {
-                    return Newton::Diverged;
-                }
-                self.s = rate / (1.0 - rate);
-            } else {
-                oldnrm = delnrm;
-            }
-            if self.s * delnrm <= 0.33 {
-                return Newton::Converged;
+            let verdict = plain.test(delnrm, pnorm, m);
+            let fallback = scaled.test(delnrm_scaled, pnorm, m) == Some(true);
+            self.s = plain.rate_factor;
+            let last = m + 1 >= self.opts.max_newton_iterations;
+            match verdict {
+                Some(true) => return Newton::Converged,
+                Some(false) | None if fallback && (verdict.is_some() || last) => return Newton::Converged,
+                Some(false) => return Newton::Diverged,
+                None => {}
             }
             m += 1;
-            if m >= self.opts.max_newton_iterations {
+            if last {
                 return Newton::Diverged;
             }
             self.stats.function_evals += 1;
@@ -581,8 +589,10 @@ impl Bdf {
     /// One Newton correction: `δ = G⁻¹ r` for the residual `r` in `delta`
     /// (scaled by `2/(1 + c_j/c_j,old)` for a matrix formed at another
     /// `c_j`), taken from `y` and `e`, and `c_j δ` from `ẏ`; returns the
-    /// norm of `δ`.
-    fn newton_correction(&mut self) -> f64 {
+    /// norm of `δ` in the plain weights and in the error test's (the
+    /// algebraic components' divided by `h` under
+    /// [`AlgebraicErrors::ScaledByStep`]).
+    fn newton_correction(&mut self) -> (f64, f64) {
         let scale = 2.0 / (1.0 + self.cj / self.cj_old);
         for d in self.delta.iter_mut() {
             *d *= scale;
@@ -594,7 +604,7 @@ impl Bdf {
             self.e[i] -= d;
             self.yp[i] -= self.cj * d;
         }
-        wrms(&self.delta, &self.wt, &[])
+        (wrms(&self.delta, &self.wt, &[]), wrms(&self.delta, &self.we, &[]))
     }
 
     /// The error test of a converged attempt (DASSL's block 4): the local
@@ -827,6 +837,36 @@ fn perturbation(y: f64, yp: f64, w: f64, h: f64) -> f64 {
     let d = squr * y.abs().max((h * yp).abs()).max(w);
     let d = if h * yp < 0.0 { -d } else { d };
     (y + d) - y
+}
+
+/// One norm's view of a modified Newton iteration (DASSL's test): the
+/// first correction's norm and the rate factor `ρ/(1−ρ)`.
+#[derive(Clone, Copy)]
+struct Convergence {
+    first: f64,
+    rate_factor: f64,
+}
+
+impl Convergence {
+    /// The test after correction `m` (0-based) of norm `delnrm`:
+    /// `Some(true)` converged (negligible beside `pnorm`, or the estimated
+    /// remaining error `ρ/(1−ρ) ‖δ‖` at most 0.33), `Some(false)` diverging
+    /// (a rate above 0.9), `None` undecided.
+    fn test(&mut self, delnrm: f64, pnorm: f64, m: usize) -> Option<bool> {
+        if delnrm <= 100.0 * f64::EPSILON * pnorm {
+            return Some(true);
+        }
+        if m > 0 {
+            let rate = (delnrm / self.first).powf(1.0 / m as f64);
+            if rate > 0.9 {
+                return Some(false);
+            }
+            self.rate_factor = rate / (1.0 - rate);
+        } else {
+            self.first = delnrm;
+        }
+        (self.rate_factor * delnrm <= 0.33).then_some(true)
+    }
 }
 
 /// How the corrector ended.
