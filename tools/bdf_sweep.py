@@ -48,7 +48,9 @@ def main():
     model = work / "human.toml"
     subprocess.run([a.bin, "model", "human", "--height", "1.75", "--mass", "70", "--sex", "male", "-o", str(model)],
                    check=True, capture_output=True)
-    failures, runs, worst_com, worst_energy = [], 0, 0.0, 0.0
+    failures, runs = [], 0
+    worst_com = {r: 0.0 for r in rtols}
+    worst_energy = {r: 0.0 for r in rtols}
     start = time.time()
     for seed in seeds:
         for rtol in rtols:
@@ -73,16 +75,18 @@ def main():
                     (h, b), (h2, r) = outs["body"], outs["reduced"]
                     for c in ("com_x", "com_y", "com_z"):
                         i, j = h.index(c), h2.index(c)
-                        worst_com = max(worst_com, max(abs(x[i] - y[j]) for x, y in zip(b, r)))
+                        worst_com[rtol] = max(worst_com[rtol], max(abs(x[i] - y[j]) for x, y in zip(b, r)))
                     for hdr, rows in outs.values():
                         e = hdr.index("total_energy")
                         drift = max(abs(row[e] - rows[0][e]) for row in rows) / abs(rows[0][e])
-                        worst_energy = max(worst_energy, drift)
+                        worst_energy[rtol] = max(worst_energy[rtol], drift)
         print(f"seed {seed}: {len(failures)} failures so far, {time.time() - start:.0f} s", file=sys.stderr)
     for f in failures:
         print("FAIL", f)
-    print(f"{runs} runs, {len(failures)} failed; limits off: mass centres of the two formulations within "
-          f"{worst_com:.2e} m, energy drift at most {worst_energy:.2e} (relative)")
+    print(f"{runs} runs, {len(failures)} failed")
+    for r in rtols:
+        print(f"rtol {r}, limits off: mass centres of the two formulations within {worst_com[r]:.2e} m, "
+              f"energy drift at most {worst_energy[r]:.2e} (relative)")
     return 1 if failures else 0
 
 
