@@ -26,7 +26,7 @@
 //! plain weights alone the iteration fails on that noise, each failure
 //! quarters the step, and no step converges again (the 55-dof human in
 //! body coordinates at rtol 1e-10 stopped at steps of 1e-15 s from 10 of 24
-//! random states; now from none of 48). The first
+//! random states; now from none of 200: docs/integrators.md). The first
 //! step is sized from an estimate of `ÿ` (see `start`), so that start-up
 //! does not reach the tiny steps at which an index-2 iteration matrix is
 //! too ill-conditioned to converge.

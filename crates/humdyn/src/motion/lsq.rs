@@ -75,7 +75,8 @@ pub(crate) fn solve(n: usize, rows: &[Row], upper: &[f64]) -> Result<Vec<f64>, S
 }
 
 /// The second difference of variables `f − 1, f, f + 1` at spacing `dt`:
-/// `(x_{f+1} − 2x_f + x_{f−1}) / dt²`, times `scale`.
+/// `(x_{f+1} − 2x_f + x_{f−1}) / dt²`, times `scale` (an interior frame:
+/// `1 ≤ f`, and `f + 1` a variable).
 pub(crate) fn second_difference(f: usize, dt: f64, scale: f64) -> [(usize, f64); 3] {
     let k = scale / (dt * dt);
     [(f - 1, k), (f, -2.0 * k), (f + 1, k)]
