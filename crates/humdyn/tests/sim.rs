@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::rng;
+use common::{driven, human_male, rng};
 use humdyn::algorithms::centroidal_momentum;
 use humdyn::human::{HumanOptions, Sex, human};
 use humdyn::model::Model;
@@ -67,26 +67,6 @@ fn energy_error(out: &Outcome, scale: f64) -> f64 {
 /// A gentle velocity pattern (every coordinate moving, none fast).
 fn gentle(model: &Model, scale: f64) -> Vec<f64> {
     (0..model.nv()).map(|k| ((k * 37 % 11) as f64 - 5.0) * scale).collect()
-}
-
-/// The human body's joint forces with torques: `knee` sin 3t on the right
-/// knee, `elbow` cos 5t (less 0.5 N·m·s/rad of damping) on the left elbow's
-/// flexion, and a hip flexion torque growing at `hip` N·m/s.
-fn driven(model: &Model, knee: f64, elbow: f64, hip: f64) -> JointForces {
-    let names = model.v_names();
-    let dof = |n: &str| names.iter().position(|x| x == n).unwrap();
-    let (k, e, h) = (dof("knee_r"), dof("elbow_l_wx"), dof("hip_l_wx"));
-    let mut f = JointForces::new(model);
-    f.actuation = Actuation::Function(Box::new(move |t, _q, v, tau| {
-        tau[k] += knee * (3.0 * t).sin();
-        tau[e] += elbow * (5.0 * t).cos() - 0.5 * v[e];
-        tau[h] += hip * t;
-    }));
-    f
-}
-
-fn human_male() -> Model {
-    human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap()
 }
 
 /// Runs every formulation and integrator from `(q0, v0)` and checks that

@@ -65,6 +65,14 @@ pub struct Contacts {
     rows: Rows,
 }
 
+/// Adds the force `force` at world point `point` on `body`, and its
+/// opposite on `surface_body`, to the world spatial forces `out`.
+fn apply_pair(out: &mut [Force<f64>], body: usize, surface_body: usize, point: &Vector3<f64>, force: &Vector3<f64>) {
+    let w = Force::at_point(point, force, &Vector3::zeros());
+    out[body] += w;
+    out[surface_body] -= w;
+}
+
 /// Event functions per contact.
 pub(crate) const EVENTS_PER_CONTACT: usize = 2;
 
@@ -197,6 +205,28 @@ impl Contacts {
         &self.reactions
     }
 
+    /// The world spatial force (about the world origin) on every body from
+    /// what the contacts and handholds transmitted at the last evaluation
+    /// into `out` (one per model body; the world's slot 0 holds what the
+    /// fixed surfaces and anchors take): each contact's force at its touch
+    /// point on its body and the opposite on its surface's body, each
+    /// handhold's force at its grip point and its moment on the holding
+    /// body. Compliant forces are current after [`Self::evaluate`], rigid
+    /// ones and the handholds' after the constrained dynamics solved them.
+    pub fn wrenches_on_bodies(&self, out: &mut [Force<f64>]) {
+        out.iter_mut().for_each(|f| *f = Force::zero());
+        for (c, r) in self.env.contacts.iter().zip(&self.reactions) {
+            if r.force == Vector3::zeros() {
+                continue;
+            }
+            apply_pair(out, c.body, self.env.surfaces[c.surface].body, &r.touch.point, &r.force);
+        }
+        for (h, r) in self.env.handholds.iter().zip(&self.holds) {
+            let grip = self.data.placement[h.body].act_point(&h.point);
+            out[h.body] += Force::at_point(&grip, &r.force, &r.moment);
+        }
+    }
+
     /// World placements and velocities of every body at `(q, v)`.
     fn kinematics(&mut self, model: &Model, q: &[f64], v: &[f64]) {
         let d = &mut self.data;
@@ -283,10 +313,7 @@ impl Contacts {
             self.reactions[k] = ContactReaction { touch: t, force, velocity: vel };
             if force != Vector3::zeros() {
                 any = true;
-                let w = Force::at_point(&t.point, &force, &Vector3::zeros());
-                self.acc[c.body] += w;
-                let sb = self.env.surfaces[c.surface].body;
-                self.acc[sb] -= w;
+                apply_pair(&mut self.acc, c.body, self.env.surfaces[c.surface].body, &t.point, &force);
             }
         }
         any

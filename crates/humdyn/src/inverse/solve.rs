@@ -16,7 +16,7 @@ use crate::algorithms::{
     ExternalWrench, center_of_mass, centroidal_momentum, chain_coupling_wrenches, forward_kinematics,
     gravitational_potential_energy, kinetic_energy, rnea_with_external, root_residual_wrench,
 };
-use crate::model::{JointType, Model};
+use crate::model::{JointType, Model, WRENCH_COMPONENTS};
 use crate::spatial::Force;
 
 /// The summary figures of a solution.
@@ -327,15 +327,11 @@ fn kinematics_labels(p: &Problem) -> Vec<String> {
     labels
 }
 
-const WRENCH: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
-
 fn reaction_labels(model: &Model) -> Vec<String> {
     let mut labels = vec!["time".to_string()];
-    for j in &model.joints()[1..] {
-        labels.extend(WRENCH.iter().map(|c| format!("{}_reaction_{c}", j.name())));
-    }
+    labels.extend(model.reaction_names());
     for ch in model.chains() {
-        labels.extend(WRENCH.iter().map(|c| format!("chain_{}_{c}", ch.name)));
+        labels.extend(WRENCH_COMPONENTS.iter().map(|c| format!("chain_{}_{c}", ch.name)));
     }
     labels
 }

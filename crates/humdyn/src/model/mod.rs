@@ -31,6 +31,10 @@ pub use layout::{Layout, Quantity};
 pub use shape::{Geometry, Shape};
 pub use spec::{BodySpec, ChainSpec, ModelSpec, PoseSpec, ShapeSpec, SiteSpec};
 
+/// The components of a wrench's output columns, in order: force (N), then
+/// moment (N·m).
+pub const WRENCH_COMPONENTS: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
+
 use crate::error::Error;
 use crate::scalar::Real;
 use crate::spatial::{CentralInertia, Inertia, Transform};
@@ -258,6 +262,18 @@ impl<S: Real> Model<S> {
         let mut out = Vec::with_capacity(self.nq);
         for j in &self.joints[1..] {
             out.extend(coordinate_names(&j.name, &j.kind, false));
+        }
+        out
+    }
+
+    /// The column names of every joint's reaction wrench (6 per model body
+    /// after the world, in body order): `<joint>_reaction_fx|fy|fz|mx|my|mz`
+    /// — what [`crate::Data::joint_wrench_at_joint`] holds, the outputs'
+    /// joint reactions.
+    pub fn reaction_names(&self) -> Vec<String> {
+        let mut out = Vec::with_capacity(6 * (self.nbodies() - 1));
+        for j in &self.joints[1..] {
+            out.extend(WRENCH_COMPONENTS.iter().map(|c| format!("{}_reaction_{c}", j.name)));
         }
         out
     }

@@ -3,8 +3,8 @@
 //! forces and the compliant contacts' reactions (`Σ J_iᵀ φ_i`), as
 //! generalized forces `τ(t, q, v)` (nv) of the reduced coordinates. The
 //! body-coordinate formulation recovers `(q, v)` from its own coordinates
-//! and applies the same `τ` as joint wrenches, so both see one force
-//! model.
+//! and applies the same `τ` as joint wrenches, and the contacts' forces to
+//! the bodies they touch, so both see one force model.
 
 use super::actuation::Actuation;
 use crate::algorithms::{
@@ -25,6 +25,15 @@ pub struct JointForces {
     pub actuation: Actuation,
     /// The contacts with the environment, if any.
     pub contacts: Option<Contacts>,
+    /// Whether [`Self::evaluate`] leaves the contacts' reactions out of
+    /// `τ` (the actuation still sees them), for a formulation that applies
+    /// them to the bodies themselves ([`Contacts::wrenches_on_bodies`]):
+    /// the body coordinates, whose multipliers are then the joints' true
+    /// reactions.
+    pub(crate) contacts_on_bodies: bool,
+    /// The contacts' generalized forces at the last evaluation (nv), while
+    /// `contacts_on_bodies`.
+    contact_tau: Vec<f64>,
     /// Per finite bound, whether it acts (see [`JointLimits::forces`]).
     engaged: Vec<bool>,
     zero_v: Vec<f64>,
@@ -41,6 +50,8 @@ impl JointForces {
             limits: Some(JointLimits::new(model, LimitLaw::default())),
             actuation: Actuation::None,
             contacts: None,
+            contacts_on_bodies: false,
+            contact_tau: vec![],
             engaged: vec![],
             zero_v: vec![0.0; model.nv()],
             applied: vec![0.0; model.nv()],
@@ -55,7 +66,8 @@ impl JointForces {
         self
     }
 
-    /// The total joint forces at `(t, q, v)` into `tau` (nv).
+    /// The total joint forces at `(t, q, v)` into `tau` (nv) (without the
+    /// contacts' while `contacts_on_bodies`).
     pub fn evaluate(
         &mut self,
         model: &Model,
@@ -73,14 +85,25 @@ impl JointForces {
         if let Some(l) = &self.limits {
             l.forces(model, q, v, &self.engaged, tau);
         }
+        let apart = self.contacts_on_bodies && self.contacts.is_some();
         if let Some(c) = &mut self.contacts {
-            c.add_forces(model, q, v, tau);
+            if apart {
+                self.contact_tau.clear();
+                self.contact_tau.resize(model.nv(), 0.0);
+                c.add_forces(model, q, v, &mut self.contact_tau);
+                tau.iter_mut().zip(&self.contact_tau).for_each(|(t, c)| *t += c);
+            } else {
+                c.add_forces(model, q, v, tau);
+            }
         }
         // the actuation last: a computed-torque controller sees the rest
         self.applied.copy_from_slice(tau);
         self.actuation.apply(model, t, q, v, tau);
         for (a, t) in self.applied.iter_mut().zip(tau.iter()) {
             *a = t - *a;
+        }
+        if apart {
+            tau.iter_mut().zip(&self.contact_tau).for_each(|(t, c)| *t -= c);
         }
         if let Some(k) = tau.iter().position(|x| !x.is_finite()) {
             return Err(SystemError::Illegal(format!("joint force {k} is {} at t = {t} s", tau[k])));

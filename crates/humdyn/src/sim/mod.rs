@@ -22,6 +22,7 @@ mod constrained;
 mod error;
 mod events;
 mod forces;
+mod reactions;
 mod recorder;
 mod reduced;
 mod run;

@@ -49,6 +49,15 @@ pub const SPEED: &str = "_speed";
 /// `residual_moment_x|y|z` (N·m), world axes; with a tracking
 /// controller, each coordinate its key frames drive as
 /// `<coordinate>_reference` (rad or m).
+///
+/// Last, per joint (every body's joint, the root's included, by
+/// [`Model::joints`] name) the wrench its parent exerts on its child,
+/// `<joint>_reaction_fx|fy|fz` (N) and `<joint>_reaction_mx|my|mz` (N·m,
+/// about the joint centre, the child frame's origin), world axes: the
+/// constraint reaction and the joint's own forces together, the same
+/// names and quantity as a prescribed motion's. In reduced coordinates
+/// they are the Newton–Euler joint wrenches (paper 000 eq 8), in body
+/// coordinates they come from the multipliers `λ` (paper 001 eqs 5–10).
 #[derive(Clone, Debug)]
 pub struct Recording {
     columns: Vec<String>,
@@ -158,6 +167,10 @@ pub(crate) struct Recorder {
     /// columns follow them.
     applied_at: usize,
     residuals: bool,
+    /// The first of the joint-reaction columns, and the sample's reactions
+    /// (6 per joint), filled by the formulation before [`Self::record`].
+    reactions_at: usize,
+    pub(crate) reactions: Vec<f64>,
     /// Work space of the force evaluation (nv) and of the reference (nq).
     tau: Vec<f64>,
     reference: Vec<f64>,
@@ -187,6 +200,8 @@ impl Recorder {
         let q_names = model.q_names();
         let followed: Vec<usize> = forces.actuation.tracking().map_or(vec![], |t| t.reference_coordinates().to_vec());
         recording.columns.extend(followed.iter().map(|&k| format!("{}_reference", q_names[k])));
+        let reactions_at = recording.columns.len();
+        recording.columns.extend(model.reaction_names());
         let n = recording.columns.len();
         let names = env.map(Environment::groups).unwrap_or_default();
         let group_of = env.map_or(vec![], |e| {
@@ -201,6 +216,8 @@ impl Recorder {
             groups: vec![empty; names.len()],
             applied_at,
             residuals,
+            reactions_at,
+            reactions: vec![0.0; 6 * (model.nbodies() - 1)],
             tau: vec![0.0; model.nv()],
             reference: vec![0.0; model.nq()],
         }
@@ -267,6 +284,8 @@ impl Recorder {
                 }
             }
         }
+        let n = self.reactions.len();
+        r[self.reactions_at..self.reactions_at + n].copy_from_slice(&self.reactions);
         self.recording.values.extend_from_slice(r);
     }
 }

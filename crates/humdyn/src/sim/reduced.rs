@@ -10,6 +10,7 @@ use super::constrained::{Constrained, Unresolved};
 use super::error::SimError;
 use super::events::{Handled, Impact, ImpulseAt};
 use super::forces::JointForces;
+use super::reactions::NewtonEulerReactions;
 use super::system::Simulated;
 use crate::Data;
 use crate::algorithms::aba;
@@ -43,6 +44,8 @@ pub struct ReducedSystem<'m> {
     /// absolute tolerance. Projecting only past it keeps the multistep
     /// integrator's history valid on most steps.
     pub projection_tolerance: f64,
+    /// Work space of the joints' reactions.
+    reactions: NewtonEulerReactions,
     /// Work space (nv, nq, constraint rows).
     a_work: Vec<f64>,
     q_work: Vec<f64>,
@@ -67,6 +70,7 @@ impl<'m> ReducedSystem<'m> {
             free_roots,
             constrained,
             projection_tolerance: 1e-10,
+            reactions: NewtonEulerReactions::new(model),
             a_work: vec![0.0; model.nv()],
             q_work: vec![0.0; model.nq()],
             u_work: vec![0.0; rows],
@@ -91,6 +95,20 @@ impl<'m> ReducedSystem<'m> {
     pub(crate) fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) -> Result<(), SystemError> {
         let mut a = std::mem::take(&mut self.a_work);
         let r = self.acceleration(t, q, v, &mut a);
+        self.a_work = a;
+        r
+    }
+
+    /// The joints' reactions at `(t, q, v)` into `out` (6 per model body
+    /// after the world; see [`super::reactions`]): the accelerations and
+    /// the constraint reactions solved there, then the Newton–Euler
+    /// joint wrenches.
+    pub(crate) fn joint_reactions(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError> {
+        let mut a = std::mem::take(&mut self.a_work);
+        let r = self.acceleration(t, q, v, &mut a).and_then(|()| {
+            let contacts = self.forces.contacts.as_ref();
+            self.reactions.solve(self.model, q, v, &a, contacts, out).map_err(|e| SystemError::Stop(e.to_string()))
+        });
         self.a_work = a;
         r
     }
@@ -498,5 +516,15 @@ impl Simulated for ReducedSystem<'_> {
     }
     fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
         let _ = ReducedSystem::solve_reactions(self, t, q, v);
+    }
+    fn joint_reactions(
+        &mut self,
+        t: f64,
+        _y: &[f64],
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SystemError> {
+        ReducedSystem::joint_reactions(self, t, q, v, out)
     }
 }

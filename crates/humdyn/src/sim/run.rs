@@ -168,6 +168,10 @@ impl Sampler {
         let drift = sys.reduced(&self.y, &mut self.q, &mut self.v);
         self.max_drift = self.max_drift.max(drift);
         sys.solve_reactions(t, &self.q, &self.v);
+        let reactions = &mut self.recorder.reactions;
+        if sys.joint_reactions(t, &self.y, &self.q, &self.v, reactions).is_err() {
+            reactions.fill(f64::NAN);
+        }
         self.recorder.record(model, sys.forces_mut(), t, &self.q, &self.v, drift);
     }
 

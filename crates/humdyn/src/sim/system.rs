@@ -4,7 +4,7 @@
 use super::error::SimError;
 use super::events::Handled;
 use super::forces::JointForces;
-use crate::integrate::{EventHit, Explicit, Mechanical};
+use crate::integrate::{EventHit, Explicit, Mechanical, SystemError};
 use crate::model::Model;
 
 /// A system the driver can simulate: it turns its state vector into the
@@ -29,6 +29,11 @@ pub trait Simulated {
     /// Makes the contacts' and handholds' reactions current at
     /// `(t, q, v)` (reduced state) when they come from constraints.
     fn solve_reactions(&mut self, _t: f64, _q: &[f64], _v: &[f64]) {}
+    /// The wrench every joint's parent exerts on its child at time `t` of
+    /// state `y` (whose reduced state is `(q, v)`), into `out`: 6 per model
+    /// body after the world, in body order — force (N) and moment (N·m)
+    /// about the joint centre (the child frame's origin), world axes.
+    fn joint_reactions(&mut self, t: f64, y: &[f64], q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError>;
 }
 
 impl<M: Simulated> Simulated for Mechanical<M> {
@@ -53,6 +58,9 @@ impl<M: Simulated> Simulated for Mechanical<M> {
     fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.0.solve_reactions(t, q, v)
     }
+    fn joint_reactions(&mut self, t: f64, y: &[f64], q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError> {
+        self.0.joint_reactions(t, y, q, v, out)
+    }
 }
 
 impl<O: Simulated> Simulated for Explicit<O> {
@@ -76,5 +84,8 @@ impl<O: Simulated> Simulated for Explicit<O> {
     }
     fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.ode.solve_reactions(t, q, v)
+    }
+    fn joint_reactions(&mut self, t: f64, y: &[f64], q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError> {
+        self.ode.joint_reactions(t, y, q, v, out)
     }
 }

@@ -21,6 +21,28 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::path::PathBuf;
 
+/// The human body's ([`human_male`]) joint forces with torques: `knee`
+/// sin 3t on the right knee, `elbow` cos 5t (less 0.5 N·m·s/rad of
+/// damping) on the left elbow's flexion, and a hip flexion torque growing
+/// at `hip` N·m/s.
+pub fn driven(model: &Model, knee: f64, elbow: f64, hip: f64) -> humdyn::sim::JointForces {
+    let names = model.v_names();
+    let dof = |n: &str| names.iter().position(|x| x == n).unwrap();
+    let (k, e, h) = (dof("knee_r"), dof("elbow_l_wx"), dof("hip_l_wx"));
+    let mut f = humdyn::sim::JointForces::new(model);
+    f.actuation = humdyn::sim::Actuation::Function(Box::new(move |t, _q, v, tau| {
+        tau[k] += knee * (3.0 * t).sin();
+        tau[e] += elbow * (5.0 * t).cos() - 0.5 * v[e];
+        tau[h] += hip * t;
+    }));
+    f
+}
+
+/// The 55-dof human model, 1.75 m, 70 kg, male.
+pub fn human_male() -> Model {
+    human(&HumanOptions::new(1.75, 70.0, Sex::Male)).unwrap()
+}
+
 /// The repository's root folder.
 pub fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")

@@ -17,7 +17,7 @@ use crate::sim::events::Handled;
 use crate::sim::forces::JointForces;
 use crate::spatial::rotation::EulerSequence;
 use crate::spatial::rotation::exp_so3;
-use crate::spatial::{Motion, Transform};
+use crate::spatial::{Force, Motion, Transform};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// A model in body coordinates: per body `(r, p)` and `(ṙ, ṗ)`, its
@@ -48,10 +48,17 @@ pub struct BodyCoordinates<'m> {
     pub(super) tau: Vec<f64>,
     pub(super) force: Vec<Vector3<f64>>,
     pub(super) moment: Vec<Vector3<f64>>,
+    /// Per body slot, the wrench its joint's forces (`τ` of its joint)
+    /// apply to it: world force and world moment about the joint centre
+    /// (the body frame's origin).
+    pub(super) joint_applied: Vec<[Vector3<f64>; 2]>,
+    /// Work space: the contacts' world spatial forces per model body.
+    contact_forces: Vec<Force<f64>>,
     pub(super) data: Data,
     pub(super) schur: DenseLu,
     pub(super) work: Vec<f64>,
-    /// Work buffers of [`Self::project`].
+    /// Work buffers of [`Self::project`] (and of the joint reactions'
+    /// solve).
     pub(super) p_lambda: Vec<f64>,
     pub(super) p_corr: Vec<f64>,
     pub(super) p_nu: Vec<f64>,
@@ -59,7 +66,10 @@ pub struct BodyCoordinates<'m> {
 
 impl<'m> BodyCoordinates<'m> {
     /// `model` in body coordinates under `forces`.
-    pub fn new(model: &'m Model, forces: JointForces) -> Result<Self, BodyError> {
+    pub fn new(model: &'m Model, mut forces: JointForces) -> Result<Self, BodyError> {
+        // the contacts act on the bodies, not through the joints (paper
+        // 001's external forces), so that λ are the joints' reactions
+        forces.contacts_on_bodies = true;
         let n = model.nbodies() - 1;
         let (mut mass, mut inertia, mut inertia_inv, mut com) = (vec![], vec![], vec![], vec![]);
         if let Some(j) = model.joints()[1..].iter().find(|j| matches!(j.kind(), JointType::Custom(_))) {
@@ -128,6 +138,8 @@ impl<'m> BodyCoordinates<'m> {
             tau: vec![0.0; model.nv()],
             force: vec![Vector3::zeros(); n],
             moment: vec![Vector3::zeros(); n],
+            joint_applied: vec![[Vector3::zeros(); 2]; n],
+            contact_forces: vec![Force::zero(); n + 1],
             data: model.data(),
             schur: DenseLu::new(nrows),
             work: vec![0.0; nrows.max(6 * n)],
@@ -243,8 +255,9 @@ impl<'m> BodyCoordinates<'m> {
         }
     }
 
-    /// Gravity and the joint forces as world forces at the mass centres
-    /// and body-frame moments about them, from the joint coordinates.
+    /// Gravity, the joint forces and the contacts' reactions as world
+    /// forces at the mass centres and body-frame moments about them, from
+    /// the joint coordinates.
     pub(super) fn applied(&mut self, t: f64) -> Result<(), SystemError> {
         let model = self.model;
         self.forces.evaluate(model, t, &self.q, &self.v, &mut self.tau)?;
@@ -252,6 +265,16 @@ impl<'m> BodyCoordinates<'m> {
         for b in 0..self.nbodies() {
             self.force[b] = gravity * self.mass[b];
             self.moment[b] = Vector3::zeros();
+            self.joint_applied[b] = [Vector3::zeros(); 2];
+        }
+        if let Some(contacts) = &self.forces.contacts {
+            contacts.wrenches_on_bodies(&mut self.contact_forces);
+            for b in 0..self.nbodies() {
+                let f = &self.contact_forces[b + 1];
+                let pose = &self.poses[b];
+                self.force[b] += f.lin;
+                self.moment[b] += pose.rot.tr_mul(&f.moment_at(&pose.r));
+            }
         }
         let mut s = [Motion::zero(); 6];
         for b in 0..self.nbodies() {
@@ -278,6 +301,7 @@ impl<'m> BodyCoordinates<'m> {
             let f_world = pc.rot * f;
             self.force[b] += f_world;
             self.moment[b] += n_o - self.com[b].cross(&f);
+            self.joint_applied[b] = [f_world, pc.rot * n_o];
             let parent = model.parents()[i];
             if parent != 0 {
                 let pb = parent - 1;

@@ -20,8 +20,10 @@
 //! formulation (`constraints`), the 6-dof spring joints and every other
 //! joint force act as applied wrenches computed from the joint coordinates
 //! the bodies' poses imply (the same [`JointForces`](crate::sim::JointForces) as the reduced
-//! formulation), and the orientation parameterisation avoids the paper's
-//! singular standing pose ([`orientation`]).
+//! formulation), the contacts' forces act on the bodies they touch (so
+//! that `λ` are the joints' reactions, `reactions`), and the orientation
+//! parameterisation avoids the paper's singular standing pose
+//! ([`orientation`]).
 //!
 //! Two forms are simulated:
 //!
@@ -44,6 +46,7 @@ mod coordinates;
 mod dae;
 mod ode;
 pub mod orientation;
+mod reactions;
 mod simulated;
 
 pub use coordinates::{BodyCoordinates, JacobianRow};

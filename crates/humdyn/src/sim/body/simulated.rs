@@ -1,7 +1,7 @@
 //! Both body-coordinate forms as the driver's [`Simulated`] systems.
 
 use super::{BodyDae, BodyOde};
-use crate::integrate::{DaeSystem, EventHit};
+use crate::integrate::{DaeSystem, EventHit, SystemError};
 use crate::model::Model;
 use crate::sim::error::SimError;
 use crate::sim::events::Handled;
@@ -43,6 +43,18 @@ macro_rules! simulated_body_form {
                 let n = 6 * self.body.nbodies();
                 let (x, rest) = y.split_at_mut(n);
                 Ok(self.body.handle_event(hit, x, &mut rest[..n]))
+            }
+
+            fn joint_reactions(
+                &mut self,
+                t: f64,
+                y: &[f64],
+                _q: &[f64],
+                _v: &[f64],
+                out: &mut [f64],
+            ) -> Result<(), SystemError> {
+                let n = 6 * self.body.nbodies();
+                self.body.joint_reactions(t, &y[..n], &y[n..2 * n], out)
             }
         }
     };
