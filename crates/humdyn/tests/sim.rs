@@ -94,10 +94,11 @@ fn check_agreement(
         );
         let b = if i == IntegratorKind::Bdf { bdf_bound } else { bound };
         assert!(d < b, "{name}: {}/{} differs by {d:e} m in {col}", f.name(), i.name());
-        // the DAE keeps its constraints to round-off; the projected ODE ends
-        // every step on them, and between the ends its samples are
-        // interpolated to within the tolerance
-        let drift_bound = if i == IntegratorKind::Bdf { 1e-10 } else { 2.0 * tol };
+        // the DAE keeps its constraints to its Newton iteration's tolerance
+        // (the run's); the projected ODE ends every step on them, and
+        // between the ends its samples are interpolated to within the
+        // tolerance
+        let drift_bound = 2.0 * tol;
         if f == Formulation::Body {
             let drift = runs[k].max_constraint_drift;
             assert!(drift < drift_bound, "{name}: {}: drift {drift:e}", i.name());
@@ -640,4 +641,60 @@ fn a_run_stopped_by_its_flag_keeps_the_samples_so_far() {
     )
     .unwrap();
     assert!(full.stopped_at.is_none());
+}
+
+#[test]
+fn body_coordinates_handle_each_limit_event_once() {
+    // issue 17's run (seed 2, limits on, rtol 1e-6, 1 s): the restart after
+    // a limit event projects the body coordinates onto the joints, which
+    // moved the limit's distance back across zero by round-off, and 58 of
+    // the 163 limit events were the same crossing found again at the same
+    // instant (105 in reduced coordinates)
+    use rand::SeedableRng;
+    let model = human_male();
+    let (q0, v0) = model.random_initial_state(&mut rand_pcg::Pcg64::seed_from_u64(2));
+    let events = [Formulation::Reduced, Formulation::Body].map(|f| {
+        let s = Settings { atol: 1e-8, ..settings(f, IntegratorKind::Bdf, 1.0, 1e-6) };
+        run(&model, JointForces::new(&model), &s, q0.as_slice(), v0.as_slice()).limit_events
+    });
+    println!("limit events: reduced {}, body {}", events[0], events[1]);
+    // (a 3-dof limit whose distance jumps by 2π where its angles wrap
+    // still fires a few twice)
+    assert!(events[1] <= events[0] + events[0] / 20, "{events:?}");
+}
+
+#[test]
+fn a_symmetric_bodys_left_and_right_limits_engage_together() {
+    // the somersault scenario's take-off: standing, turning at 6 rad/s. Left
+    // and right joints reach their limits at the same instant; the restart
+    // after the first found the second already past its root and never
+    // engaged it (here the formulations' limbs then differed by 0.5 mm after
+    // 0.25 s; in the whole scenario, in reduced coordinates, an ankle went
+    // 50° past its 30° limit)
+    let model = human_male();
+    let q0 = model.pose("standing").unwrap().to_vec();
+    let names = model.v_names();
+    let mut v0 = vec![0.0; model.nv()];
+    v0[names.iter().position(|n| n == "root_wx").unwrap()] = 6.0;
+    v0[names.iter().position(|n| n == "root_vz").unwrap()] = 4.0;
+    let runs: Vec<Outcome> = [Formulation::Reduced, Formulation::Body]
+        .map(|f| run(&model, JointForces::new(&model), &settings(f, IntegratorKind::Rk45, 0.25, 1e-11), &q0, &v0))
+        .into();
+    let limit = model.joints().iter().find(|j| j.name() == "ankle_r").unwrap().upper_limits()[0];
+    for (out, f) in runs.iter().zip(["reduced", "body"]) {
+        for side in ["r", "l"] {
+            let beyond = out
+                .recording
+                .column(&format!("ankle_{side}"))
+                .unwrap()
+                .iter()
+                .fold(f64::NEG_INFINITY, |m, a| m.max(*a))
+                - limit;
+            println!("{f}: ankle_{side} at most {:.1}° past its limit", beyond.to_degrees());
+            assert!(beyond < 0.15, "{f}: ankle_{side} goes {:.0}° past its limit", beyond.to_degrees());
+        }
+    }
+    let (d, col) = max_diff(&runs[0], &runs[1], "_com_");
+    println!("the formulations' mass centres within {d:.1e} m ({col})");
+    assert!(d < 1e-9, "the formulations differ by {d:e} m in {col}");
 }

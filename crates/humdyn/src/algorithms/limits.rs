@@ -356,14 +356,18 @@ pub fn limit_count(model: &Model) -> usize {
 /// bound first. `out` holds [`limit_count`] entries.
 pub fn limit_distances(model: &Model, q: &[f64], out: &mut [f64]) {
     let mut n = 0;
-    // a suspended limit reads as inside its range
+    // a suspended limit (a first or third angle at its sequence's lock,
+    // where it is ill-defined and jumps) reads as inside its range, so
+    // that its jumps are no crossings; it crosses when it comes back into
+    // force outside its range
     for_each_limit(model, q, None, |l, _| {
+        let reading = |d: f64| if l.weight == 0.0 { d.abs() } else { d };
         if l.lower.is_finite() {
-            out[n] = l.value - l.lower;
+            out[n] = reading(l.value - l.lower);
             n += 1;
         }
         if l.upper.is_finite() {
-            out[n] = l.upper - l.value;
+            out[n] = reading(l.upper - l.value);
             n += 1;
         }
     });

@@ -37,8 +37,8 @@
 use super::events::EventState;
 use super::lu::DenseLu;
 use super::{
-    DaeSystem, IntegrateError, Integrator, IntegratorState, Sparsity, Stats, StepReport, SystemError, Tolerances,
-    check_positive, check_state, check_stop, wrms,
+    DaeSystem, EventHit, IntegrateError, Integrator, IntegratorState, Sparsity, Stats, StepReport, SystemError,
+    Tolerances, check_positive, check_state, check_stop, wrms,
 };
 
 /// How the iteration matrix is formed.
@@ -969,6 +969,14 @@ impl IntegratorState for Bdf {
 
     fn stats(&self) -> &Stats {
         &self.stats
+    }
+
+    fn simultaneous_events(&self) -> &[EventHit] {
+        self.events.simultaneous()
+    }
+
+    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool) {
+        self.events.restarted(hits, keep_sides);
     }
 }
 

@@ -393,6 +393,14 @@ impl IntegratorState for Dopri5 {
     fn stats(&self) -> &Stats {
         &self.stats
     }
+
+    fn simultaneous_events(&self) -> &[EventHit] {
+        self.events.simultaneous()
+    }
+
+    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool) {
+        self.events.restarted(hits, keep_sides);
+    }
 }
 
 impl<S: OdeSystem + ?Sized> Integrator<S> for Dopri5 {

@@ -10,8 +10,8 @@
 
 use super::events::EventState;
 use super::{
-    IntegrateError, Integrator, IntegratorState, MechanicalSystem, Stats, StepReport, check_positive, check_state,
-    check_stop,
+    EventHit, IntegrateError, Integrator, IntegratorState, MechanicalSystem, Stats, StepReport, check_positive,
+    check_state, check_stop,
 };
 
 /// The semi-implicit Euler integrator with a fixed step.
@@ -87,6 +87,14 @@ impl IntegratorState for SemiImplicitEuler {
 
     fn stats(&self) -> &Stats {
         &self.stats
+    }
+
+    fn simultaneous_events(&self) -> &[EventHit] {
+        self.events.simultaneous()
+    }
+
+    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool) {
+        self.events.restarted(hits, keep_sides);
     }
 }
 

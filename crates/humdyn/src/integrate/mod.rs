@@ -272,6 +272,15 @@ pub trait IntegratorState {
     fn interpolate(&self, t: f64, y: &mut [f64]) -> Result<(), IntegrateError>;
     /// The work done so far.
     fn stats(&self) -> &Stats;
+    /// The other event roots at the same instant as the last step's
+    /// [`StepReport::event`] (their functions crossed within the
+    /// root-finding tolerance of it); handle them before the restart.
+    fn simultaneous_events(&self) -> &[EventHit];
+    /// After a restart at the roots `hits` (handled there): their event
+    /// functions count as crossed, and with `keep_sides` (the handling
+    /// changed no other function's meaning) no other function is carried
+    /// across zero by the restart's round-off (see the events module).
+    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool);
 }
 
 /// A time integrator for systems of type `S`.

@@ -22,7 +22,7 @@ use crate::spatial::rotation::{
     rot_unit_axis, rotate_columns,
 };
 use crate::spatial::{Motion, Transform};
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use std::sync::Arc;
 
 /// The kinematic type of a joint, with its geometric parameters.
@@ -455,7 +455,9 @@ impl JointType<f64> {
             unwrap_near(s.atan2(c), near)
         };
         let quaternion = |rot: &Matrix3<f64>, near: &[f64], out: &mut [f64]| {
-            let q = UnitQuaternion::from_matrix(rot);
+            // closed form (Shepperd): `rot` is a rotation to round-off, and
+            // nalgebra's `from_matrix` iterates towards the nearest one
+            let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*rot));
             let sign = if q.w * near[0] + q.i * near[1] + q.j * near[2] + q.k * near[3] < 0.0 { -1.0 } else { 1.0 };
             out.copy_from_slice(&[sign * q.w, sign * q.i, sign * q.j, sign * q.k]);
         };

@@ -68,4 +68,13 @@ pub struct Handled {
     pub contacts: Vec<StatusChange>,
     /// The impacts, where rigid contacts closed.
     pub impacts: Vec<Impact>,
+    /// Whether every event function but the handled one still measures
+    /// what it did (no other contact changed status, no coordinates were
+    /// re-parameterised), so that a restart may keep their sides of zero
+    /// ([`crate::integrate::IntegratorState::restarted`]).
+    pub others_unchanged: bool,
+    /// Whether the handler settled every transition due at this state (the
+    /// constrained contacts' [`crate::sim::ReducedSystem`] does), so that
+    /// other roots at the same instant need no handling of their own.
+    pub settled: bool,
 }

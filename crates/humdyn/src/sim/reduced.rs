@@ -319,7 +319,14 @@ impl<'m> ReducedSystem<'m> {
     ) -> Result<Handled, SystemError> {
         if self.constrained.is_none() {
             let e = self.forces.event(self.model, index, direction, q, v);
-            return Ok(Handled { limit: e.limit, reparameterizations: 0, contacts: e.contacts, impacts: vec![] });
+            return Ok(Handled {
+                limit: e.limit,
+                reparameterizations: 0,
+                contacts: e.contacts,
+                impacts: vec![],
+                others_unchanged: true,
+                settled: false,
+            });
         }
         self.solve_reactions(t, q, v)?;
         let before: Vec<ContactStatus> = self.forces.contacts.as_ref().map_or(vec![], |c| c.status().to_vec());
@@ -335,7 +342,14 @@ impl<'m> ReducedSystem<'m> {
             .filter(|(_, (a, b))| a != b)
             .map(|(contact, (&from, &to))| StatusChange { contact, from, to })
             .collect();
-        Ok(Handled { limit: e.limit, reparameterizations: 0, contacts, impacts })
+        Ok(Handled {
+            limit: e.limit,
+            reparameterizations: 0,
+            contacts,
+            impacts,
+            others_unchanged: false,
+            settled: true,
+        })
     }
 
     /// What rigid status `changes` entail at `(t, q, v)`: a contact that

@@ -218,6 +218,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
     let mut t = t0;
     let mut y = vec![0.0; n];
     let mut stopped_at = None;
+    let mut hits: Vec<EventHit> = vec![];
     while t < t_end {
         let stop = breaks.next_stop(t, t_end);
         let report = int.step(sys, stop).map_err(fail(t))?;
@@ -230,11 +231,23 @@ fn drive<S: Simulated, I: Integrator<S>>(
         t = t_new;
         if event.is_some() || at_break {
             int.interpolate(t, &mut y).map_err(fail(t))?;
-            if let Some(hit) = event {
-                handle_event(sys, &model, &hit, t, &mut y, &mut out, &mut tally)?;
+            // the event and any others at the same instant (a symmetric
+            // body's left and right limits): after the restart their roots
+            // would lie behind it
+            hits.clear();
+            hits.extend(event.into_iter().chain(int.simultaneous_events().iter().copied()));
+            let mut keep_sides = true;
+            for (k, hit) in hits.iter().enumerate() {
+                let (unchanged, settled) = handle_event(sys, &model, hit, t, &mut y, &mut out, &mut tally)?;
+                keep_sides &= unchanged;
+                if settled {
+                    hits.truncate(k + 1);
+                    break;
+                }
             }
             // at a breakpoint the forces' slope jumps: no history across it
             int.init(sys, t, &y).map_err(fail(t))?;
+            int.restarted(&hits, keep_sides);
             out.take_until(sys, int, &model, t, true).map_err(fail(t))?;
         }
         if sys.forces().contacts.is_some() {
@@ -339,7 +352,8 @@ impl Breakpoints {
 /// Handles the event `hit` at time `t` (state `y`, changed as the event
 /// requires): counts the limit events, impacts and re-parameterisations,
 /// and records the contacts' status changes with the velocities they
-/// happened at.
+/// happened at. Returns [`super::Handled::others_unchanged`] and
+/// [`super::Handled::settled`].
 fn handle_event<S: Simulated>(
     sys: &mut S,
     model: &Model,
@@ -348,8 +362,9 @@ fn handle_event<S: Simulated>(
     y: &mut [f64],
     out: &mut Sampler,
     tally: &mut Tally,
-) -> Result<(), SimError> {
+) -> Result<(bool, bool), SimError> {
     let handled = sys.event(hit, y)?;
+    let flags = (handled.others_unchanged, handled.settled);
     tally.limit_events += handled.limit as u64;
     tally.impacts.extend(handled.impacts);
     tally.reparameterizations += handled.reparameterizations as u64;
@@ -369,7 +384,7 @@ fn handle_event<S: Simulated>(
             });
         }
     }
-    Ok(())
+    Ok(flags)
 }
 
 /// Reports the run's progress at time `t` of `duration`, with the

@@ -523,7 +523,14 @@ impl<'m> BodyCoordinates<'m> {
     /// would never signal its crossing.
     pub(crate) fn handle_event(&mut self, hit: &crate::integrate::EventHit, x: &mut [f64], u: &mut [f64]) -> Handled {
         let n = self.nbodies();
-        let mut handled = Handled { limit: false, reparameterizations: 0, contacts: vec![], impacts: vec![] };
+        let mut handled = Handled {
+            limit: false,
+            reparameterizations: 0,
+            contacts: vec![],
+            impacts: vec![],
+            others_unchanged: false,
+            settled: false,
+        };
         if hit.index >= n {
             if self.kinematics(x, u).is_ok() {
                 self.reduced();
@@ -540,6 +547,7 @@ impl<'m> BodyCoordinates<'m> {
                 handled.reparameterizations += 1;
             }
         }
+        handled.others_unchanged = handled.reparameterizations == 0;
         handled
     }
 
