@@ -453,3 +453,55 @@ fn radau5_of_another_crate_agrees_on_the_pendulum_dae() {
     assert!(error(y) < 1e-7 && error(&y_radau) < 1e-4, "{:e}, {:e}", error(y), error(&y_radau));
     assert!(between < 1e-4, "humdyn {:?} vs Radau5 {:?}", &y[..4], &y_radau[..4]);
 }
+
+/// `ẏ₀ = y₁`, and an algebraic `y₁` asked to make `e^{y₁} = 1 − t/3`,
+/// which has no solution from t = 3 on.
+struct Unreachable;
+
+impl DaeSystem for Unreachable {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64]) -> Result<(), SystemError> {
+        r[0] = yp[0] - y[1];
+        r[1] = y[1].exp() - (1.0 - t / 3.0);
+        Ok(())
+    }
+    fn consistent_initial(&mut self, t: f64, y: &mut [f64], yp: &mut [f64]) -> Result<(), SystemError> {
+        y[1] = (1.0 - t / 3.0).max(1e-300).ln();
+        yp[0] = y[1];
+        yp[1] = 0.0;
+        Ok(())
+    }
+    fn algebraic(&self, mask: &mut [bool]) {
+        mask[1] = true;
+    }
+    fn component_name(&self, i: usize) -> String {
+        ["the position", "the unreachable multiplier"][i].into()
+    }
+}
+
+#[test]
+fn a_newton_failure_names_the_component_that_did_not_converge_and_what_was_tried() {
+    let mut sys = Unreachable;
+    let mut int = bdf(1e-6, 1e-8);
+    int.init(&mut sys, 0.0, &[0.0, 0.0]).unwrap();
+    let err = loop {
+        match int.step(&mut sys, 10.0) {
+            Ok(_) => assert!(int.t() < 10.0, "the run cannot reach its end"),
+            Err(e) => break e,
+        }
+    };
+    let text = err.to_string();
+    println!("{text}");
+    match err {
+        IntegrateError::Convergence { t, first_h, h, failures, .. } => {
+            assert!(t > 2.9 && t < 3.01, "failed at {t}");
+            assert_eq!(failures, 10);
+            assert!(h < first_h * 1e-5, "the steps were cut: {first_h} to {h}");
+        }
+        e => panic!("expected a convergence failure, got {e}"),
+    }
+    assert!(text.contains("the unreachable multiplier"), "{text}");
+    assert!(text.contains("steps tried from") && text.contains("freshly formed iteration matrix"), "{text}");
+}

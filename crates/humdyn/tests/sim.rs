@@ -698,3 +698,22 @@ fn a_symmetric_bodys_left_and_right_limits_engage_together() {
     println!("the formulations' mass centres within {d:.1e} m ({col})");
     assert!(d < 1e-9, "the formulations differ by {d:e} m in {col}");
 }
+
+#[test]
+fn the_body_daes_components_are_named_by_body_and_joint() {
+    use humdyn::integrate::DaeSystem;
+    use humdyn::sim::body::BodyDae;
+    let model = human_male();
+    let dae = BodyDae::new(BodyCoordinates::new(&model, JointForces::new(&model)).unwrap());
+    let n = 6 * (model.nbodies() - 1);
+    let m = (dae.dim() - 2 * n) / 2;
+    let names: Vec<String> = [0, 4, n + 2, 2 * n, 2 * n + m + 1].iter().map(|&i| dae.component_name(i)).collect();
+    println!("{names:#?}");
+    let body = &model.body_names()[1];
+    assert_eq!(names[0], format!("body `{body}`'s mass centre x"));
+    assert_eq!(names[1], format!("body `{body}`'s Euler angle p2"));
+    assert_eq!(names[2], format!("body `{body}`'s mass centre velocity z"));
+    // the first constraint rows are those of the first constrained joint
+    assert!(names[3].starts_with("the multiplier λ of joint `") && names[3].ends_with("(its row 0)"), "{}", names[3]);
+    assert!(names[4].starts_with("the stabilising multiplier μ of joint `"), "{}", names[4]);
+}

@@ -158,6 +158,9 @@ pub struct Bdf {
     lu: DenseLu,
     events: EventState,
     interp: Vec<f64>,
+    /// The component of the last Newton correction largest against its
+    /// weight, and that ratio (for the error when the iteration fails).
+    worst: Option<(usize, f64)>,
     stats: Stats,
 }
 
@@ -204,6 +207,7 @@ impl Bdf {
             lu: DenseLu::new(0),
             events: EventState::default(),
             interp: vec![],
+            worst: None,
             stats: Stats::default(),
         }
     }
@@ -412,7 +416,15 @@ impl Bdf {
                     self.restore();
                     return Err(IntegrateError::System { t: t_old + self.h, message });
                 }
-                Correction::Failed(reason) => Failure::Convergence(reason),
+                Correction::Failed(reason) => {
+                    if let (None, Some((i, ratio))) = (&reason, self.worst) {
+                        failures.last_reason = Some(format!(
+                            "the largest correction was in {} ({ratio:.1e} times its error weight)",
+                            sys.component_name(i)
+                        ));
+                    }
+                    Failure::Convergence(reason)
+                }
             };
             self.reject(t_old, failure, &mut failures)?;
         }
@@ -555,6 +567,7 @@ impl Bdf {
     /// notes).
     fn newton<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, pnorm: f64) -> Newton {
         self.e.fill(0.0);
+        self.worst = None;
         let mut m = 0usize;
         // the test in the plain weights, and the same in the error test's
         let mut plain = Convergence { first: 1.0, rate_factor: self.s };
@@ -563,7 +576,7 @@ impl Bdf {
             self.stats.newton_iterations += 1;
             let (delnrm, delnrm_scaled) = self.newton_correction();
             if !delnrm.is_finite() {
-                return Newton::Diverged;
+                return self.diverged();
             }
             let verdict = plain.test(delnrm, pnorm, m);
             let fallback = scaled.test(delnrm_scaled, pnorm, m) == Some(true);
@@ -572,18 +585,28 @@ impl Bdf {
             match verdict {
                 Some(true) => return Newton::Converged,
                 Some(false) | None if fallback && (verdict.is_some() || last) => return Newton::Converged,
-                Some(false) => return Newton::Diverged,
+                Some(false) => return self.diverged(),
                 None => {}
             }
             m += 1;
             if last {
-                return Newton::Diverged;
+                return self.diverged();
             }
             self.stats.function_evals += 1;
             if let Err(e) = sys.residual(self.t, &self.y, &self.yp, &mut self.delta) {
                 return Newton::Refused(e);
             }
         }
+    }
+
+    /// A diverged iteration: notes the component its last correction moved
+    /// most against its weight (a non-finite one first), for the error.
+    fn diverged(&mut self) -> Newton {
+        self.worst = (0..self.n).map(|i| (i, (self.delta[i] / self.wt[i]).abs())).max_by(|a, b| {
+            let nan_first = if a.1.is_nan() { std::cmp::Ordering::Greater } else { std::cmp::Ordering::Less };
+            a.1.partial_cmp(&b.1).unwrap_or(nan_first)
+        });
+        Newton::Diverged
     }
 
     /// One Newton correction: `δ = G⁻¹ r` for the residual `r` in `delta`
@@ -798,12 +821,16 @@ impl Bdf {
         failures: &mut Failures,
     ) -> Result<(), IntegrateError> {
         self.stats.convergence_failures += 1;
+        if failures.convergence == 0 {
+            failures.first_h = self.h;
+        }
         failures.convergence += 1;
         failures.last_reason = reason.map(|e| e.message().to_string()).or(failures.last_reason.take());
         self.h *= 0.25;
         if failures.convergence >= 10 {
             return Err(IntegrateError::Convergence {
                 t: t_old,
+                first_h: failures.first_h,
                 h: self.h,
                 failures: failures.convergence,
                 last_reason: failures.last_reason.take(),
@@ -923,6 +950,8 @@ struct Failures {
     convergence: usize,
     singular: usize,
     last_reason: Option<String>,
+    /// The step of the first convergence failure in a row.
+    first_h: f64,
 }
 
 /// The interpolating polynomial of the last step at `t_out` (DASSL's

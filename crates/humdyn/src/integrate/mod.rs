@@ -56,10 +56,12 @@ pub enum IntegrateError {
         failures: usize,
     },
     /// The Newton iteration failed to converge too many times in a row.
-    #[error("the corrector (Newton iteration) failed to converge {failures} times in a row at t = {t} s (last step {h:e} s){}", last_reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
+    #[error("the corrector (Newton iteration) failed to converge {failures} times in a row at t = {t} s (steps tried from {first_h:e} s down to {h:e} s, each a quarter of the one before, every one with a freshly formed iteration matrix){}", last_reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
     Convergence {
         /// Time of the last accepted solution.
         t: f64,
+        /// The first step of the failures in a row.
+        first_h: f64,
         /// The last step tried.
         h: f64,
         /// Failures in a row.

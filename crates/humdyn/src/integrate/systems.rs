@@ -82,6 +82,11 @@ pub trait OdeSystem {
     /// The event functions `g(t, y)` (event_count entries); their sign
     /// changes are located.
     fn events(&mut self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
+    /// What component `i` of `y` is, for error messages. Default:
+    /// "state component i".
+    fn component_name(&self, i: usize) -> String {
+        format!("state component {i}")
+    }
 }
 
 /// An implicit DAE `F(t, y, ẏ) = 0`.
@@ -130,6 +135,11 @@ pub trait DaeSystem {
     }
     /// The event functions `g(t, y)`.
     fn events(&mut self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
+    /// What component `i` of `y` is, for error messages (the body or joint
+    /// it belongs to). Default: "state component i".
+    fn component_name(&self, i: usize) -> String {
+        format!("state component {i}")
+    }
 }
 
 /// A mechanical system: positions `q` (nq) on a manifold, velocities `v`
@@ -157,6 +167,11 @@ pub trait MechanicalSystem {
     }
     /// The event functions `g(t, q, v)`.
     fn events(&mut self, _t: f64, _q: &[f64], _v: &[f64], _g: &mut [f64]) {}
+    /// What component `i` of `(q, v)` is (`i < nq`: a position), for error
+    /// messages. Default: "position i" or "velocity i".
+    fn component_name(&self, i: usize) -> String {
+        if i < self.nq() { format!("position {i}") } else { format!("velocity {}", i - self.nq()) }
+    }
 }
 
 /// The typical magnitude of a mechanical system's coordinates and rates
@@ -202,6 +217,10 @@ impl<M: MechanicalSystem> OdeSystem for Mechanical<M> {
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let (q, v) = y.split_at(self.0.nq());
         self.0.events(t, q, v, g)
+    }
+
+    fn component_name(&self, i: usize) -> String {
+        self.0.component_name(i)
     }
 }
 
@@ -269,5 +288,9 @@ impl<O: OdeSystem> DaeSystem for Explicit<O> {
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         self.ode.events(t, y, g)
+    }
+
+    fn component_name(&self, i: usize) -> String {
+        self.ode.component_name(i)
     }
 }

@@ -487,6 +487,15 @@ impl MechanicalSystem for ReducedSystem<'_> {
         self.forces.event_count()
     }
 
+    fn component_name(&self, i: usize) -> String {
+        let nq = self.model.nq();
+        if i < nq {
+            format!("coordinate `{}`", self.model.q_names()[i])
+        } else {
+            format!("the rate of `{}`", self.model.v_names().get(i - nq).map_or("?", String::as_str))
+        }
+    }
+
     fn events(&mut self, t: f64, q: &[f64], v: &[f64], g: &mut [f64]) {
         // the rigid contacts' functions read the constraint reactions at
         // (t, q, v); a state where they cannot be solved keeps the last

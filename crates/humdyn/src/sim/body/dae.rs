@@ -229,6 +229,35 @@ impl DaeSystem for BodyDae<'_> {
         self.body.event_count()
     }
 
+    /// `x`, `u` by body (mass centre x|y|z, Euler angles p1..p3, and their
+    /// rates), `λ` and `μ` by joint and row.
+    fn component_name(&self, i: usize) -> String {
+        let (n, m) = self.sizes();
+        let names = self.body.model.body_names();
+        let of_body = |i: usize, rate: bool| {
+            let (b, k) = (i / 6, i % 6);
+            let part = match (k < 3, rate) {
+                (true, false) => format!("mass centre {}", ["x", "y", "z"][k]),
+                (true, true) => format!("mass centre velocity {}", ["x", "y", "z"][k]),
+                (false, false) => format!("Euler angle p{}", k - 2),
+                (false, true) => format!("rate of Euler angle p{}", k - 2),
+            };
+            format!("body `{}`'s {part}", names[b + 1])
+        };
+        let of_row = |r: usize, what: &str| {
+            let joint = self.body.joints.iter().find(|j| j.rows().contains(&r));
+            joint.map_or(format!("{what} of constraint row {r}"), |j| {
+                format!("{what} of joint `{}` (its row {})", self.body.model.joints()[j.child + 1].name(), r - j.row)
+            })
+        };
+        match i {
+            i if i < n => of_body(i, false),
+            i if i < 2 * n => of_body(i - n, true),
+            i if i < 2 * n + m => of_row(i - 2 * n, "the multiplier λ"),
+            i => of_row(i - 2 * n - m, "the stabilising multiplier μ"),
+        }
+    }
+
     fn events(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
         let (n, _) = self.sizes();
         self.body.events(&y[..n], &y[n..2 * n], g)
