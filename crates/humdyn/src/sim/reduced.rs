@@ -537,9 +537,6 @@ impl Simulated for ReducedSystem<'_> {
             error: IntegrateError::System { t: hit.t, message: e.message().to_string() },
         })
     }
-    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
-        let _ = ReducedSystem::solve_reactions(self, t, q, v);
-    }
     fn joint_reactions(
         &mut self,
         t: f64,

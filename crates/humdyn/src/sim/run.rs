@@ -167,7 +167,7 @@ impl Sampler {
     fn record<S: Simulated>(&mut self, sys: &mut S, model: &Model, t: f64) {
         let drift = sys.reduced(&self.y, &mut self.q, &mut self.v);
         self.max_drift = self.max_drift.max(drift);
-        sys.solve_reactions(t, &self.q, &self.v);
+        // (the constraint reactions of the contacts are solved on the way)
         let reactions = &mut self.recorder.reactions;
         if sys.joint_reactions(t, &self.y, &self.q, &self.v, reactions).is_err() {
             reactions.fill(f64::NAN);

@@ -26,13 +26,12 @@ pub trait Simulated {
     /// re-parameterisations, a joint bound engaged or released, a contact
     /// changing status (see [`JointForces::event`]), an impact.
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError>;
-    /// Makes the contacts' and handholds' reactions current at
-    /// `(t, q, v)` (reduced state) when they come from constraints.
-    fn solve_reactions(&mut self, _t: f64, _q: &[f64], _v: &[f64]) {}
     /// The wrench every joint's parent exerts on its child at time `t` of
     /// state `y` (whose reduced state is `(q, v)`), into `out`: 6 per model
     /// body after the world, in body order — force (N) and moment (N·m)
-    /// about the joint centre (the child frame's origin), world axes.
+    /// about the joint centre (the child frame's origin), world axes. The
+    /// contacts' and handholds' reactions are current at the state after
+    /// it (those that come from constraints are solved on the way).
     fn joint_reactions(&mut self, t: f64, y: &[f64], q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError>;
 }
 
@@ -54,9 +53,6 @@ impl<M: Simulated> Simulated for Mechanical<M> {
     }
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
         self.0.event(hit, y)
-    }
-    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
-        self.0.solve_reactions(t, q, v)
     }
     fn joint_reactions(&mut self, t: f64, y: &[f64], q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError> {
         self.0.joint_reactions(t, y, q, v, out)
@@ -81,9 +77,6 @@ impl<O: Simulated> Simulated for Explicit<O> {
     }
     fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
         self.ode.event(hit, y)
-    }
-    fn solve_reactions(&mut self, t: f64, q: &[f64], v: &[f64]) {
-        self.ode.solve_reactions(t, q, v)
     }
     fn joint_reactions(&mut self, t: f64, y: &[f64], q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SystemError> {
         self.ode.joint_reactions(t, y, q, v, out)
