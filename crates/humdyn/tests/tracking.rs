@@ -290,3 +290,81 @@ fn a_ball_dropped_on_compliant_ground_leaves_at_the_restitution_its_law_gives() 
         assert!((c.restitution - e).abs() < 1e-6, "{} vs {e}", c.restitution);
     }
 }
+
+#[test]
+fn the_pelvis_angles_angular_velocity_is_the_rate_of_their_orientation() {
+    // ω against the central difference of R(t) = pelvis_orientation(a(t)),
+    // at random angles and rates
+    use humdyn::motion::{pelvis_angular_velocity, pelvis_orientation};
+    let base = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.2, 1.6);
+    let mut seed = 11u64;
+    let mut next = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for _ in 0..20 {
+        let a = [next(), next(), next()];
+        let r = [3.0 * next(), 3.0 * next(), 3.0 * next()];
+        let h = 1e-6;
+        let at = |s: f64| pelvis_orientation([a[0] + s * r[0], a[1] + s * r[1], a[2] + s * r[2]], &base);
+        let fd = (at(h) * at(-h).inverse()).scaled_axis() / (2.0 * h);
+        let w = pelvis_angular_velocity(a, r);
+        assert!((fd - w).norm() < 1e-8 * (1.0 + w.norm()), "{fd} vs {w}");
+    }
+}
+
+#[test]
+fn residual_actuators_turn_the_pelvis_as_its_angles_say() {
+    // a body held in the air turned about the vertical by its pelvis's
+    // rotation, 10° at 1 Hz: the reference root orientation is the pelvis
+    // angles' on the standing orientation, and with the reference's
+    // angular velocity fed to the damping the root lags by the inertia
+    // alone (I α / K ≈ 2 % of the amplitude), not by D ω_ref / K (≈ 30 %)
+    use humdyn::motion::pelvis_orientation;
+    let model = euler_human();
+    let q0 = model.pose("standing").unwrap().to_vec();
+    let amplitude = 10f64.to_radians();
+    let times: Vec<f64> = (0..=20).map(|k| k as f64 * 0.05).collect();
+    let motion = KeyFrameMotion::new(&KeyFrames {
+        names: vec!["pelvis_rotation".into()],
+        times: times.clone(),
+        values: times.iter().map(|t| vec![amplitude * (2.0 * PI * t).sin()]).collect(),
+        periodic: true,
+    })
+    .unwrap();
+    let m = model.total_mass();
+    let (kl, kr, iz) = (2e4, 3e3, 1.5);
+    let residuals = Residuals { stiffness: [kl, kr], damping: [2.0 * (kl * m).sqrt(), 2.0 * (kr * iz).sqrt()] };
+    let law = TrackingLaw::ComputedTorque { frequency: 6.0, damping_ratio: 1.0 };
+    let mut tracking = Tracking::new(&model, Reference::new(&model, q0.clone(), motion, &[]).unwrap(), law, 1e4)
+        .unwrap()
+        .with_residuals(&model, residuals)
+        .unwrap();
+    assert!(tracking.follows_root(&model));
+    let standing = nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q0[3], q0[4], q0[5], q0[6]));
+    let mut q = vec![0.0; model.nq()];
+    tracking.reference_at(&model, 0.3, &mut q);
+    let want = pelvis_orientation([0.0, 0.0, amplitude * (2.0 * PI * 0.3).sin()], &standing);
+    let got = nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q[3], q[4], q[5], q[6]));
+    assert!(want.angle_to(&got) < 1e-3 * amplitude, "{}", want.angle_to(&got));
+    let mut forces = JointForces::new(&model);
+    forces.actuation = tracking.into();
+    let out =
+        simulate(&model, forces, &settings(Formulation::Reduced, 3.0, 1e-9), &q0, &vec![0.0; model.nv()], &mut |_| {})
+            .unwrap();
+    let time = column(&out, "time");
+    let quat = ["root_qw", "root_qx", "root_qy", "root_qz"].map(|n| column(&out, n));
+    let mut worst = 0.0f64;
+    for (k, &t) in time.iter().enumerate().filter(|(_, t)| **t >= 2.0) {
+        let r = nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+            quat[0][k], quat[1][k], quat[2][k], quat[3][k],
+        ));
+        let want = pelvis_orientation([0.0, 0.0, amplitude * (2.0 * PI * t).sin()], &standing);
+        worst = worst.max(want.angle_to(&r));
+    }
+    println!(
+        "the root's largest departure from the pelvis angles' orientation: {:.4} of the amplitude",
+        worst / amplitude
+    );
+    assert!(worst < 0.08 * amplitude, "{worst}");
+}

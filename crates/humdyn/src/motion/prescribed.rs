@@ -20,6 +20,28 @@ use nalgebra::{UnitQuaternion, Vector3};
 /// coordinates (the module notes).
 pub const PELVIS_ANGLES: [&str; 3] = ["pelvis_tilt", "pelvis_obliquity", "pelvis_rotation"];
 
+/// The root's orientation that the pelvis's angles `[tilt, obliquity,
+/// rotation]` (rad) give, turned from `base` (the module notes):
+/// `R_z(rotation) R_x(−obliquity) R_y(tilt) base`.
+pub fn pelvis_orientation(angles: [f64; 3], base: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    let [tilt, obliquity, rotation] = angles;
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rotation)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -obliquity)
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), tilt)
+        * base
+}
+
+/// The angular velocity (world axes, rad/s) of [`pelvis_orientation`] at
+/// `angles` (rad) turning at `rates` (rad/s):
+/// `ω = ṙ e_z − R_z ȯ e_x + R_z R_x(−o) ṫ e_y`.
+pub fn pelvis_angular_velocity(angles: [f64; 3], rates: [f64; 3]) -> Vector3<f64> {
+    let [_, obliquity, rotation] = angles;
+    let [dt, dob, drot] = rates;
+    let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rotation);
+    let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -obliquity);
+    Vector3::z() * drot - rz * Vector3::x() * dob + rz * rx * Vector3::y() * dt
+}
+
 /// Where the joint angles come from.
 #[derive(Clone, Debug)]
 pub enum Source {
@@ -135,13 +157,7 @@ impl PrescribedMotion {
                         q[r + 5],
                         q[r + 6],
                     ));
-                    let [tilt_t, obliquity, rotation] = pelvis;
-                    let about = |axis: nalgebra::Unit<Vector3<f64>>, a: f64| UnitQuaternion::from_axis_angle(&axis, a);
-                    let turned = about(Vector3::z_axis(), rotation)
-                        * about(Vector3::x_axis(), -obliquity)
-                        * about(Vector3::y_axis(), tilt_t)
-                        * tilt
-                        * base;
+                    let turned = pelvis_orientation(pelvis, &(tilt * base));
                     q[r + 3..r + 7].copy_from_slice(&[turned.w, turned.i, turned.j, turned.k]);
                 }
                 Ok(())

@@ -354,8 +354,15 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<Tracking, Sp
     let reference = match &a.reference {
         None => Reference::hold(q0.to_vec()),
         Some(r) => {
-            let (motion, _) =
-                key_frames(model, "actuation.reference", &r.times, r.period, r.degrees, &r.coordinates, &[])?;
+            let (motion, _) = key_frames(
+                model,
+                "actuation.reference",
+                &r.times,
+                r.period,
+                r.degrees,
+                &r.coordinates,
+                &PELVIS_ANGLES,
+            )?;
             let advance: Vec<(String, f64)> = r.advance.iter().map(|(k, v)| (k.clone(), *v)).collect();
             Reference::new(model, q0.to_vec(), motion, &advance)
                 .map_err(|e| bad("actuation.reference", e.to_string()))?

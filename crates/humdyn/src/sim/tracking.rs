@@ -6,8 +6,10 @@
 //! top of the initial configuration `q₀`: every coordinate the frames do
 //! not name keeps its initial value at zero rate. Joint angles (Euler
 //! angles, revolute joints) and the free root's position `root_x|y|z` (for
-//! the residual actuators and the computed-torque root acceleration) can
-//! be named. A periodic reference repeats; one
+//! the residual actuators) can be named, and so can the pelvis's angles
+//! `pelvis_tilt|obliquity|rotation` (rad), which turn the root from the
+//! model's standing orientation as a prescribed motion's do
+//! ([`pelvis_orientation`]). A periodic reference repeats; one
 //! that is not holds its first and last frames beyond its ends. A
 //! coordinate may also advance at a constant rate on top of its frames
 //! (a running pelvis moving forward at 3.5 m/s).
@@ -41,15 +43,16 @@
 //! reduction has the same idea): a force and a moment from outside on the
 //! root body, a PD about the reference root pose — the force
 //! `F = K_l (p_ref − p) + D_l (ṗ_ref − ṗ)` at the root's origin and the
-//! moment `M = K_r log(R_ref Rᵀ) − D_r ω` (world axes; `R_ref` the initial
-//! orientation). Their size, reported with the results, says how much
+//! moment `M = K_r log(R_ref Rᵀ) + D_r (ω_ref − ω)` (world axes; `R_ref`
+//! the pelvis's angles' orientation, `ω_ref` its angular velocity, or the
+//! initial orientation at rest where the reference names no pelvis angle). Their size, reported with the results, says how much
 //! outside help the motion needed.
 
 use crate::Data;
 use crate::algorithms::{crba, nle};
 use crate::integrate::lu::DenseLu;
 use crate::model::{JointType, Model};
-use crate::motion::KeyFrameMotion;
+use crate::motion::{KeyFrameMotion, PELVIS_ANGLES, pelvis_angular_velocity, pelvis_orientation};
 use crate::spatial::rotation::log_so3;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
@@ -58,12 +61,20 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 pub struct Reference {
     /// The key frames, if any (none: hold the initial configuration).
     motion: Option<KeyFrameMotion>,
-    /// Per key-frame coordinate, its configuration index.
+    /// Per followed model coordinate, its configuration index and its
+    /// key-frame column.
     q_index: Vec<usize>,
+    column: Vec<usize>,
     /// Per key-frame coordinate, a rate added on top of its frames (per s).
     advance: Vec<f64>,
     /// The initial configuration (nq).
     q0: Vec<f64>,
+    /// The pelvis's angles among the frames: per angle of
+    /// [`PELVIS_ANGLES`], its key-frame column, if named.
+    pelvis: [Option<usize>; 3],
+    /// The root orientation the pelvis's angles turn from (the model's
+    /// standing pose's).
+    base: UnitQuaternion<f64>,
     /// Work space: the frames' values, rates and accelerations.
     work: [Vec<f64>; 3],
     /// A held reference's first and last frame times (none when periodic).
@@ -102,10 +113,22 @@ pub enum TrackingError {
 impl Reference {
     /// Holds the configuration `q0` (nq).
     pub fn hold(q0: Vec<f64>) -> Self {
-        Reference { motion: None, q_index: vec![], advance: vec![], q0, work: [vec![], vec![], vec![]], ends: vec![] }
+        Reference {
+            motion: None,
+            q_index: vec![],
+            column: vec![],
+            advance: vec![],
+            q0,
+            pelvis: [None; 3],
+            base: UnitQuaternion::identity(),
+            work: [vec![], vec![], vec![]],
+            ends: vec![],
+        }
     }
 
-    /// Follows `motion` (its names: coordinates of `model`, [`Model::q_names`])
+    /// Follows `motion` (its names: coordinates of `model`, [`Model::q_names`],
+    /// and the pelvis's angles [`PELVIS_ANGLES`], which turn a free root from
+    /// the model's standing orientation as [`pelvis_orientation`] says)
     /// on top of `q0`, each coordinate advancing by `advance` (by name, per s)
     /// on top of its frames.
     pub fn new(
@@ -115,13 +138,28 @@ impl Reference {
         advance: &[(String, f64)],
     ) -> Result<Self, TrackingError> {
         let names = model.q_names();
-        let mut q_index = Vec::with_capacity(motion.names().len());
-        for n in motion.names() {
-            q_index.push(followable(model, &names, n)?);
+        let (mut q_index, mut column) = (vec![], vec![]);
+        let mut pelvis = [None; 3];
+        for (k, n) in motion.names().iter().enumerate() {
+            match PELVIS_ANGLES.iter().position(|p| p == n) {
+                Some(a) if free_root(model) => pelvis[a] = Some(k),
+                Some(_) => return Err(TrackingError::NoFreeRoot),
+                None => {
+                    q_index.push(followable(model, &names, n)?);
+                    column.push(k);
+                }
+            }
         }
+        let iq = model.idx_q(1);
+        let base = match model.pose("standing") {
+            Some(p) if pelvis.iter().any(Option::is_some) => {
+                UnitQuaternion::new_normalize(Quaternion::new(p[iq + 3], p[iq + 4], p[iq + 5], p[iq + 6]))
+            }
+            _ => UnitQuaternion::identity(),
+        };
         let mut rates = vec![0.0; q_index.len()];
         for (n, rate) in advance {
-            let Some(k) = motion.index(n) else {
+            let Some(k) = motion.index(n).and_then(|c| column.iter().position(|&x| x == c)) else {
                 return Err(TrackingError::Advance(n.clone()));
             };
             if !rate.is_finite() {
@@ -133,7 +171,7 @@ impl Reference {
             }
             rates[k] = *rate;
         }
-        let n = q_index.len();
+        let n = motion.names().len();
         let ends = if motion.is_periodic() {
             vec![]
         } else {
@@ -142,16 +180,19 @@ impl Reference {
         Ok(Reference {
             motion: Some(motion),
             q_index,
+            column,
             advance: rates,
             q0,
+            pelvis,
+            base,
             work: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             ends,
         })
     }
 
     /// The reference configuration (nq), joint-coordinate rates and
-    /// accelerations (nv; the root's linear entries are its world-frame
-    /// position rates) at time `t`.
+    /// accelerations (nv; a free root's entries are its world-frame
+    /// angular velocity and position rates) at time `t`.
     fn eval(&mut self, model: &Model, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
         q.copy_from_slice(&self.q0);
         v.iter_mut().for_each(|x| *x = 0.0);
@@ -164,13 +205,29 @@ impl Reference {
         let at = if held { t.clamp(start, end) } else { t };
         // the lengths are the motion's own: eval cannot fail
         let _ = motion.eval(at, qk, vk, ak);
-        for (k, &iq) in self.q_index.iter().enumerate() {
+        for (k, (&iq, &c)) in self.q_index.iter().zip(&self.column).enumerate() {
             let iv = velocity_index(model, iq);
-            q[iq] = qk[k] + self.advance[k] * t;
-            v[iv] = if held { 0.0 } else { vk[k] } + self.advance[k];
-            a[iv] = if held { 0.0 } else { ak[k] };
+            q[iq] = qk[c] + self.advance[k] * t;
+            v[iv] = if held { 0.0 } else { vk[c] } + self.advance[k];
+            a[iv] = if held { 0.0 } else { ak[c] };
+        }
+        // the pelvis's angles turn the root; its reference angular velocity
+        // (world axes) goes into the joint's angular slots
+        if self.pelvis.iter().any(Option::is_some) {
+            let value = |x: &[f64], k: Option<usize>| k.map_or(0.0, |c| x[c]);
+            let angles = self.pelvis.map(|k| value(qk, k));
+            let rates = if held { [0.0; 3] } else { self.pelvis.map(|k| value(vk, k)) };
+            let (iq, iv) = (model.idx_q(1), model.idx_v(1));
+            let r = pelvis_orientation(angles, &self.base);
+            q[iq + 3..iq + 7].copy_from_slice(&[r.w, r.i, r.j, r.k]);
+            v[iv..iv + 3].copy_from_slice(pelvis_angular_velocity(angles, rates).as_slice());
         }
     }
+}
+
+/// Whether body 1 hangs from the world on a free joint.
+fn free_root(model: &Model) -> bool {
+    model.nbodies() > 1 && matches!(model.joint(1).kind(), JointType::Free)
 }
 
 /// The configuration index of `name` if the controller can follow it.
@@ -374,7 +431,7 @@ impl Tracking {
     /// Adds root residual actuators (the model's body 1 must hang from the
     /// world on a free joint).
     pub fn with_residuals(mut self, model: &Model, residuals: Residuals) -> Result<Self, TrackingError> {
-        if model.nbodies() < 2 || !matches!(model.joint(1).kind(), JointType::Free) {
+        if !free_root(model) {
             return Err(TrackingError::NoFreeRoot);
         }
         for (g, n) in residuals.stiffness.iter().chain(&residuals.damping).zip([
@@ -419,13 +476,11 @@ impl Tracking {
         matches!(self.law, TrackingLaw::Pd { .. })
     }
 
-    /// Whether the reference names the free root's position (followed by
-    /// residual actuators only).
+    /// Whether the reference names the free root's position or the
+    /// pelvis's angles (followed by residual actuators only).
     pub fn follows_root(&self, model: &Model) -> bool {
-        self.reference
-            .q_index
-            .iter()
-            .any(|&iq| model.body_of_q(iq) == Some(1) && matches!(model.joint(1).kind(), JointType::Free))
+        self.reference.pelvis.iter().any(Option::is_some)
+            || self.reference.q_index.iter().any(|&iq| model.body_of_q(iq) == Some(1) && free_root(model))
     }
 
     /// Whether residual actuators are on.
@@ -524,8 +579,9 @@ impl Tracking {
         let rate_ref = Vector3::new(self.vr[iv + 3], self.vr[iv + 4], self.vr[iv + 5]);
         let rate = rot * Vector3::new(v[iv + 3], v[iv + 4], v[iv + 5]);
         let omega = rot * Vector3::new(v[iv], v[iv + 1], v[iv + 2]);
+        let omega_ref = Vector3::new(self.vr[iv], self.vr[iv + 1], self.vr[iv + 2]);
         let force = (p_ref - p) * r.stiffness[0] + (rate_ref - rate) * r.damping[0];
-        let moment = log_so3(&(rot_ref * rot.inverse())) * r.stiffness[1] - omega * r.damping[1];
+        let moment = log_so3(&(rot_ref * rot.inverse())) * r.stiffness[1] + (omega_ref - omega) * r.damping[1];
         let (mb, fb) = (rot.inverse() * moment, rot.inverse() * force);
         for k in 0..3 {
             tau[iv + k] += mb[k];
