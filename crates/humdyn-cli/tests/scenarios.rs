@@ -258,3 +258,101 @@ fn ctrl_c_ends_a_run_with_the_results_so_far_marked_partial() {
     assert!(rows >= 1 && (rows as f64) <= stopped * 200.0 + 2.0, "{rows} samples up to {stopped} s");
     assert!(out.join("report.html").exists());
 }
+
+/// The columns of the `timeseries.csv` in `dir`, by name.
+fn columns(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<f64>> {
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut out: std::collections::BTreeMap<String, Vec<f64>> = names.iter().map(|n| (n.clone(), vec![])).collect();
+    for l in lines {
+        for (n, x) in names.iter().zip(l.split(',')) {
+            out.get_mut(n).unwrap().push(x.parse().unwrap_or(f64::NAN));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_dae_walking_step_agrees_between_the_formulations_and_is_compared_with_the_prescribed_one() {
+    // paper 001's step in body coordinates against the same run in reduced
+    // coordinates (0.4 s: heel strike, the other foot's toe-off, single
+    // support), and the comparison with the prescribed step it follows
+    let text = std::fs::read_to_string(common::repo().join("scenarios/square-dance-walking-step-dae.toml")).unwrap();
+    assert!(text.contains("formulation = \"body\"") && text.contains("integrator = \"bdf\""));
+    let short = text.replace("duration = 1.235", "duration = 0.4");
+    assert_ne!(short, text, "the shipped step lasts one cycle");
+    // `compare` names a file beside the scenario: the prescribed step
+    // goes with it
+    let dir = tmp("dae_step");
+    std::fs::create_dir_all(&dir).unwrap();
+    let prescribed = common::repo().join("scenarios/square-dance-walking-step.toml");
+    std::fs::copy(prescribed, dir.join("square-dance-walking-step.toml")).unwrap();
+    let mut runs = vec![];
+    let reduced = short.replace("formulation = \"body\"", "formulation = \"reduced\"");
+    for (tag, body) in [("body", &short), ("reduced", &reduced)] {
+        let path = dir.join(format!("{tag}.toml"));
+        std::fs::write(&path, body).unwrap();
+        let out = dir.join(tag);
+        succeeds(&["run", s(&path), "-o", s(&out)]);
+        runs.push(out);
+    }
+    let (b, r) = (columns(&runs[0]), columns(&runs[1]));
+    assert_eq!(b["time"].len(), 81);
+    let worst = |names: &[&str]| {
+        names
+            .iter()
+            .map(|n| b[*n].iter().zip(&r[*n]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+    };
+    let positions = worst(&["root_x", "root_y", "root_z", "com_x", "com_y", "com_z", "support_hip_height"]);
+    let peak = b["hip_r_reaction_fz"].iter().map(|x| x.abs()).fold(0.0, f64::max);
+    let reactions =
+        worst(&["hip_r_reaction_fz", "knee_r_reaction_fz", "ankle_l_reaction_fz", "grf_foot_r_z", "grf_foot_l_z"]);
+    println!(
+        "body against reduced coordinates: positions within {positions:.2e} m, reactions within {reactions:.3} N (peak {peak:.0} N)"
+    );
+    assert!(positions < 1e-6, "{positions}");
+    assert!(reactions < 1e-4 * peak, "{reactions}");
+    // the comparison: every quantity, over every sample, and its figure
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(runs[0].join("summary.json")).unwrap()).unwrap();
+    let c = &summary["comparison"];
+    assert!(c["prescribed"].as_str().unwrap().ends_with("square-dance-walking-step.toml"), "{c}");
+    let columns = c["columns"].as_object().unwrap();
+    assert_eq!(columns.len(), 12, "{c:#}");
+    let hip = &columns["supporting-leg hip height"];
+    assert_eq!(hip["samples"], 81);
+    let shape = hip["centred_rms_difference"].as_f64().unwrap();
+    assert!(shape > 0.0 && shape < 0.02, "{shape}");
+    assert!(c["figures"]["peak_vertical_grf_bw"]["prescribed"].as_f64().unwrap() > 1.0, "{c:#}");
+    assert!(runs[0].join("comparison.png").exists() && runs[0].join("comparison.svg").exists());
+    let report = std::fs::read_to_string(runs[0].join("report.html")).unwrap();
+    assert!(report.contains("Comparison"), "the report shows the comparison figure");
+}
+
+#[test]
+fn a_comparison_names_a_prescribed_scenario_that_exists() {
+    let dir = tmp("bad_compare");
+    std::fs::create_dir_all(&dir).unwrap();
+    let dae = std::fs::read_to_string(common::repo().join("scenarios/square-dance-walking-step-dae.toml")).unwrap();
+    let missing = dir.join("missing.toml");
+    std::fs::write(&missing, dae.replace("compare = \"square-dance-walking-step.toml\"", "compare = \"nowhere.toml\""))
+        .unwrap();
+    let e = fails(&["run", s(&missing), "-o", s(&dir.join("out"))]);
+    assert!(e.contains("output.compare") && e.contains("nowhere.toml"), "{e}");
+    // a forward scenario is not a prescribed one
+    let prescribed = common::repo().join("scenarios/square-dance-walking-step.toml");
+    std::fs::copy(prescribed, dir.join("square-dance-walking-step.toml")).unwrap();
+    std::fs::write(dir.join("forward.toml"), &dae).unwrap();
+    let other = dir.join("other.toml");
+    std::fs::write(&other, dae.replace("compare = \"square-dance-walking-step.toml\"", "compare = \"forward.toml\""))
+        .unwrap();
+    let e = fails(&["run", s(&other), "-o", s(&dir.join("out2"))]);
+    assert!(e.contains("output.compare") && e.contains("not a prescribed motion"), "{e}");
+    // nor does a prescribed run compare
+    let base = std::fs::read_to_string(common::repo().join("scenarios/square-dance-walking-step.toml")).unwrap();
+    let prescribed = dir.join("prescribed.toml");
+    std::fs::write(&prescribed, format!("{base}\n[output]\ncompare = \"forward.toml\"\n")).unwrap();
+    let e = fails(&["run", s(&prescribed), "-o", s(&dir.join("out3"))]);
+    assert!(e.contains("output.compare") && e.contains("this run is prescribed"), "{e}");
+}

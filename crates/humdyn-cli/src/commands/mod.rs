@@ -2,8 +2,10 @@
 
 pub mod bench;
 pub mod bench_ode;
+pub mod compare;
 pub mod eval;
 pub mod export;
+pub mod gait;
 pub mod human;
 pub mod info;
 pub mod inverse;

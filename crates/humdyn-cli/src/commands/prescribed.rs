@@ -95,9 +95,20 @@ fn timeseries(model: &Model, planted: &Planted, sol: &Solution) -> Result<Table>
     Ok(t)
 }
 
-/// Runs the prescribed motion of `scenario` and writes its results into
-/// `outdir`.
-pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir: &Path) -> Result<()> {
+/// A prescribed run's results: the time series, the gait's own figures
+/// and the key figures.
+pub struct Results {
+    /// The time series (`timeseries.csv`'s columns).
+    pub ts: Table,
+    gait: Gait,
+    /// The key figures (`summary.json`'s `figures`).
+    pub figures: Value,
+}
+
+/// The prescribed motion of `scenario` placed on the ground, its inverse
+/// dynamics and key figures (`source`: the scenario file, for the
+/// header).
+pub fn results(scenario: &Scenario, motion: &PrescribedMotion, source: &str) -> Result<Results> {
     let model = &scenario.model;
     // one cycle's lead-in and lead-out keep the filter's ends off the
     // motion's own frames
@@ -113,6 +124,15 @@ pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir:
     let weight = model.total_mass() * model.gravity().norm();
     let gait = Gait::of(motion, &planted);
     let figures = key_figures(&gait, &planted, &sol, &ts, model.total_mass(), weight);
+    Ok(Results { ts, gait, figures })
+}
+
+/// Runs the prescribed motion of `scenario` and writes its results into
+/// `outdir`.
+pub fn run(scenario: &Scenario, motion: &PrescribedMotion, source: &str, outdir: &Path) -> Result<()> {
+    let model = &scenario.model;
+    let Results { ts, gait, figures } = results(scenario, motion, source)?;
+    let weight = model.total_mass() * model.gravity().norm();
     let feet = ["contact_foot_r", "contact_foot_l"].map(String::from);
     let checked = outcome::check(
         &ts,
@@ -188,39 +208,14 @@ impl Gait {
     }
 }
 
-/// The key figures: the gait's; the ground reactions in body weights
-/// (`weight`, N): the vertical's peak and its least over single support,
-/// the largest horizontal force of a foot; the sagittal moments per kg of
-/// `mass`: each joint's peak over both sides and the largest jump between
-/// two samples, scaled to 5 ms; the supporting foot's lift (over the
+/// The key figures: the gait's forward speed, the walking figures
+/// ([`super::gait::walking_figures`], single support where the planted
+/// frames have one foot down); the supporting foot's lift (over the
 /// motion, and before heel rise: its pitch below twice the sole's flat
-/// part); the root residual's RMS and peak (N and % of the weight; N·m and
-/// N·m/kg).
+/// part) and the swinging foot's deepest reach below the ground; the root
+/// residual's RMS and peak (N and % of the weight; N·m and N·m/kg).
 fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, mass: f64, weight: f64) -> Value {
-    let column =
-        |n: &str| -> Vec<f64> { ts.index(n).map_or_else(Vec::new, |k| ts.rows.iter().map(|r| r[k]).collect()) };
-    let fz = column("grf_total_z");
-    let peak = |v: &[f64]| v.iter().map(|x| x.abs()).filter(|x| x.is_finite()).fold(0.0, f64::max);
-    let single_min = fz
-        .iter()
-        .zip(&planted.double_support)
-        .filter(|(_, both)| !**both)
-        .map(|(f, _)| *f)
-        .fold(f64::INFINITY, f64::min);
-    let fx = peak(&column("grf_foot_r_x")).max(peak(&column("grf_foot_l_x")));
-    let dt = ts.rows.get(1).zip(ts.rows.first()).map_or(f64::NAN, |(b, a)| b[0] - a[0]);
-    let mut moments = serde_json::Map::new();
-    let mut jump = 0.0f64;
-    for (joint, name) in [("ankle", "ankle_{s}_moment"), ("knee", "knee_{s}_moment"), ("hip", "hip_{s}_1x_moment")] {
-        let mut top = 0.0f64;
-        for side in ["r", "l"] {
-            let v = column(&name.replace("{s}", side));
-            top = top.max(peak(&v) / mass);
-            let step = v.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
-            jump = jump.max(step / mass * 0.005 / dt);
-        }
-        moments.insert(format!("{joint}_moment_peak_nm_per_kg"), json!(top));
-    }
+    let single: Vec<bool> = planted.double_support.iter().map(|both| !both).collect();
     let before_heel_rise = planted
         .support_lift
         .iter()
@@ -228,27 +223,17 @@ fn key_figures(gait: &Gait, planted: &Planted, sol: &Solution, ts: &Table, mass:
         .filter(|(_, p)| **p < 2.0 * humdyn::motion::FLAT_WIDTH)
         .map(|(l, _)| *l)
         .fold(0.0, f64::max);
-    let (hlo, hhi) = gait.hip;
-    let mut figures = json!({
-        "forward_speed_m_per_s": gait.speed,
-        "support_hip_height_min_m": hlo,
-        "support_hip_height_max_m": hhi,
-        "support_hip_height_range_m": hhi - hlo,
-        "peak_vertical_grf_bw": peak(&fz) / weight,
-        "single_support_min_vertical_grf_bw": single_min / weight,
-        "foot_horizontal_grf_peak_bw": fx / weight,
-        "sagittal_moment_jump_nm_per_kg_per_5ms": jump,
-        "support_foot_max_lift_m": planted.max_support_lift(),
-        "support_foot_lift_before_heel_rise_m": before_heel_rise,
-        "swing_foot_max_penetration_m": planted.penetration.iter().cloned().fold(0.0, f64::max),
-    });
-    if let (Some(f), Value::Object(residual)) =
-        (figures.as_object_mut(), super::inverse::residual_figures(&sol.residuals, mass, "root_residual_"))
-    {
-        f.extend(moments);
-        f.extend(residual);
-    }
+    let mut figures = serde_json::Map::new();
+    figures.insert("forward_speed_m_per_s".into(), json!(gait.speed));
+    figures.extend(super::gait::walking_figures(ts, &single, "moment", mass, weight));
+    figures.insert("support_foot_max_lift_m".into(), json!(planted.max_support_lift()));
+    figures.insert("support_foot_lift_before_heel_rise_m".into(), json!(before_heel_rise));
     figures
+        .insert("swing_foot_max_penetration_m".into(), json!(planted.penetration.iter().cloned().fold(0.0, f64::max)));
+    if let Value::Object(residual) = super::inverse::residual_figures(&sol.residuals, mass, "root_residual_") {
+        figures.extend(residual);
+    }
+    Value::Object(figures)
 }
 
 /// `summary.json` but its `outputs` and `figures_written`: the scenario,

@@ -125,7 +125,11 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         ResolveError::File(e) => e.into(),
     })?;
     let stats_path = args.output.with_extension("stats.json");
-    execute(scenario, &args.model.display().to_string(), &args.output, &stats_path).map(|_| ())
+    let (_, outcome, stats) = execute(scenario, &args.model.display().to_string())?;
+    write_atomic(&args.output, outcome.recording.to_csv().as_bytes())?;
+    write_atomic(&stats_path, serde_json::to_string_pretty(&stats)?.as_bytes())?;
+    eprintln!("wrote {} ({} samples) and {}", args.output.display(), outcome.recording.len(), stats_path.display());
+    Ok(())
 }
 
 pub fn run_scenario(args: &RunArgs) -> Result<()> {
@@ -140,22 +144,68 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     let expected = scenario.expected.clone();
     let checks = scenario.checks.clone();
     let description = scenario.description.clone();
+    // the prescribed run this one is compared with, before the simulation:
+    // a wrong one costs nothing
+    let reference = match &scenario.compare {
+        Some(path) => {
+            let source = path.display().to_string();
+            let context = || format!("output.compare = {source}");
+            let other = Scenario::from_file(path).with_context(context)?;
+            let motion = other.motion.as_ref().with_context(|| format!("{}: not a prescribed motion", context()))?;
+            Some((source.clone(), super::prescribed::results(&other, motion, &source).with_context(context)?))
+        }
+        None => None,
+    };
+    // a periodic reference's cycles, for the checks per cycle
+    let cycles =
+        scenario.forces.actuation.tracking().and_then(|t| t.reference_period()).map(|p| scenario.settings.duration / p);
     let env = scenario.forces.contacts.as_ref().map(|c| c.environment().clone());
-    let (model, outcome) = execute(scenario, &args.scenario.display().to_string(), &csv, &stats)?;
+    let (model, outcome, stats_value) = execute(scenario, &args.scenario.display().to_string())?;
     // the body's weight: every body but those carrying surfaces (a ball, a bed)
     let carried = |b: usize| env.as_ref().is_some_and(|e| e.surfaces.iter().any(|s| s.body == b && b != 0));
     let mass: f64 = (1..model.nbodies()).filter(|&b| !carried(b)).map(|b| model.inertias()[b].mass()).sum();
     let weight = mass * model.gravity().norm();
-    // the samples as an OpenSim storage file too, and the stated outcome
+    // the samples, with the supporting leg's where the human walks, as
+    // CSV and as an OpenSim storage file, and the stated outcome
     let rows: Vec<Vec<f64>> = outcome.recording.rows().map(<[f64]>::to_vec).collect();
-    let mut table = humdyn::Table::new("humdyn simulation", outcome.recording.columns().to_vec(), rows.clone());
-    table.header = vec![format!("humdyn_scenario={}", args.scenario.display())];
-    let samples = humdyn::Table::new("", outcome.recording.columns().to_vec(), rows.clone());
-    let figures = super::key_figures::key_figures(&samples, &outcome.contact_events, env.as_ref(), weight);
+    let mut samples = humdyn::Table::new("", outcome.recording.columns().to_vec(), rows);
+    let support = match &env {
+        Some(e) => super::gait::support_columns(&model, &samples, e)?,
+        None => None,
+    };
+    for (name, values) in support.iter().flatten() {
+        samples.labels.push(name.clone());
+        for (row, x) in samples.rows.iter_mut().zip(values) {
+            row.push(*x);
+        }
+    }
+    write_atomic(&csv, humdyn::io::sto::to_csv(&samples).as_bytes())?;
+    write_atomic(&stats, serde_json::to_string_pretty(&stats_value)?.as_bytes())?;
+    eprintln!("wrote {} ({} samples) and {}", csv.display(), samples.rows.len(), stats.display());
+    let mut figures = super::key_figures::key_figures(&samples, &outcome.contact_events, env.as_ref(), weight);
+    if let (Some(_), Some((_, single))) = (&support, super::gait::support_phases(&samples)) {
+        figures.extend(super::gait::walking_figures(&samples, &single, "torque", mass, weight));
+    }
     let flight = super::outcome::in_flight(&samples, &super::key_figures::foot_status_columns(env.as_ref()));
-    let checked = super::outcome::check(&samples, &figures, &checks, None, &flight);
-    let stats_value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats)?)?;
-    let summary = serde_json::json!({
+    // the prescribed run of the same motion, overlaid
+    let mut compared = None;
+    if let Some((source, reference)) = &reference {
+        let name = args.scenario.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+        let c = super::compare::compare(&samples, &figures, &reference.ts, &reference.figures, source, &name)?;
+        let hip = &c.0["columns"]["supporting-leg hip height"];
+        for (key, figure) in [
+            ("rms_difference", "support_hip_height_rms_difference_m"),
+            ("mean_difference", "support_hip_height_mean_difference_m"),
+            ("centred_rms_difference", "support_hip_height_centred_rms_difference_m"),
+        ] {
+            if let Some(d) = hip.get(key) {
+                figures.insert(figure.into(), d.clone());
+            }
+        }
+        compared = Some(c);
+    }
+    let checked = super::outcome::check(&samples, &figures, &checks, cycles, &flight);
+    let mut summary = serde_json::json!({
         "scenario": args.scenario.display().to_string(),
         "description": description,
         "expected": expected,
@@ -165,20 +215,30 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
         "figures": figures,
         "outcome": super::outcome::to_json(&checked),
     });
+    let mut drawn = vec![];
+    if let Some((value, figure, lines)) = compared {
+        summary["comparison"] = value;
+        drawn.extend(figure);
+        eprint!("{lines}");
+    }
     // the plots, as SVG and PNG
     let options = crate::figures::Options::standard(samples.labels.as_slice(), Some(weight));
-    for f in crate::figures::table_figures(&samples, &options)? {
+    drawn.splice(0..0, crate::figures::table_figures(&samples, &options)?);
+    for f in drawn {
         for (name, bytes) in f.files()? {
             write_atomic(&args.output.join(name), &bytes)?;
         }
     }
+    let mut table = samples.clone();
+    table.name = "humdyn simulation".into();
+    table.header = vec![format!("humdyn_scenario={}", args.scenario.display())];
     write_atomic(&args.output.join("timeseries.sto"), sto_text(&table).as_bytes())?;
     write_atomic(&args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
     if !checked.is_empty() {
         eprint!("{}", super::outcome::verdict(&checked));
     }
     // the 3D view and the report beside the results
-    let mut scene = crate::report::scene::Scene::from_recording(&model, outcome.recording.columns(), &rows, None)
+    let mut scene = crate::report::scene::Scene::from_recording(&model, &samples.labels, &samples.rows, None)
         .map_err(anyhow::Error::msg)?;
     // the force arrows' scale: the body's weight, not a ball's or a bed's
     scene.total_mass = mass;
@@ -191,9 +251,9 @@ pub fn run_scenario(args: &RunArgs) -> Result<()> {
     Ok(())
 }
 
-/// Runs a scenario with a progress bar, writes the samples and the
-/// statistics, and prints a summary.
-fn execute(scenario: Scenario, source: &str, csv: &Path, stats_path: &Path) -> Result<(Model, Outcome)> {
+/// Runs a scenario with a progress bar and prints a summary: the model,
+/// the outcome and the statistics (for the statistics file).
+fn execute(scenario: Scenario, source: &str) -> Result<(Model, Outcome, Value)> {
     let Scenario { model, q0, v0, forces, settings, .. } = scenario;
     let bar = ProgressBar::new(1000);
     bar.set_style(ProgressStyle::with_template("{bar:30} t = {msg}").unwrap_or_else(|_| ProgressStyle::default_bar()));
@@ -220,17 +280,14 @@ fn execute(scenario: Scenario, source: &str, csv: &Path, stats_path: &Path) -> R
     bar.finish_and_clear();
     let outcome = outcome?;
     let wall = start.elapsed().as_secs_f64();
-    write_atomic(csv, outcome.recording.to_csv().as_bytes())?;
     let mut stats = stats_json(&model, &settings, source, &outcome, wall);
     stats["partial"] = serde_json::json!(outcome.stopped_at.is_some());
     if let Some(t) = outcome.stopped_at {
         stats["stopped_at_s"] = serde_json::json!(t);
         eprintln!("interrupted at t = {t:.4} s: the results so far are written, marked partial");
     }
-    write_atomic(stats_path, serde_json::to_string_pretty(&stats)?.as_bytes())?;
     eprintln!("{}", summary(&stats));
-    eprintln!("wrote {} ({} samples) and {}", csv.display(), outcome.recording.len(), stats_path.display());
-    Ok((model, outcome))
+    Ok((model, outcome, stats))
 }
 
 /// The statistics file's content.

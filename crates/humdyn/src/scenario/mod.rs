@@ -54,6 +54,7 @@
 //! [output]
 //! trajectory = "timeseries.csv"
 //! stats = "stats.json"
+//! compare = "walk.toml"    # a forward run: a prescribed motion's scenario to overlay (relative to this file)
 //!
 //! [motion]                  # a prescribed motion: the run is then its inverse dynamics
 //! gait = { speed = 1.2, cadence = 110.0 }   # the gait pattern (any two of speed, cadence, step_length)
@@ -79,7 +80,7 @@
 //! times = [0.0, 0.5, 1.0]
 //! period = 1.5              # periodic; without it the first and last frames hold
 //! degrees = true            # rotations in degrees (translations stay in m)
-//! coordinates = { knee_r = [0.0, 60.0, 0.0] }
+//! coordinates = { knee_r = [0.0, 60.0, 0.0] }   # joint angles; root_x|y|z and pelvis_tilt|obliquity|rotation with residuals
 //! advance = { root_x = 3.5 }   # rates on top of the frames (m/s, rad/s)
 //!
 //! [[environment.ball]]      # a free solid ball the feet kick (it rests on or flies over the ground)

@@ -43,6 +43,9 @@ pub struct Scenario {
     pub output: OutputSpec,
     /// The prescribed motion, when the run is its inverse dynamics.
     pub motion: Option<crate::motion::PrescribedMotion>,
+    /// The prescribed-motion scenario a forward run is compared with
+    /// (`[output] compare`, resolved from `base`).
+    pub compare: Option<std::path::PathBuf>,
     /// The stated outcome's checks.
     pub checks: Vec<CheckSpec>,
 }
@@ -68,6 +71,7 @@ impl Scenario {
         }
         check_output(&spec.output)?;
         let motion = spec.motion.as_ref().map(|m| prescribed(&model, m)).transpose()?;
+        let compare = comparison(spec, base)?;
         check_checks(&spec.check)?;
         Ok(Scenario {
             description: spec.description.clone(),
@@ -79,6 +83,7 @@ impl Scenario {
             settings,
             output: spec.output.clone(),
             motion,
+            compare,
             checks: spec.check.clone(),
         })
     }
@@ -156,6 +161,20 @@ fn joint_forces(model: &Model, spec: &ScenarioSpec, base: &Path, q0: &[f64]) -> 
         forces.actuation = tracking(model, a, q0)?.into();
     }
     Ok(forces)
+}
+
+/// The scenario `[output] compare` names, resolved from `base`: a forward
+/// run's, and a file that exists.
+fn comparison(spec: &ScenarioSpec, base: &Path) -> Result<Option<std::path::PathBuf>, SpecError> {
+    let Some(name) = &spec.output.compare else { return Ok(None) };
+    if spec.motion.is_some() {
+        return Err(bad("output.compare", "a forward run is compared with a prescribed one; this run is prescribed"));
+    }
+    let path = base.join(name);
+    if !path.is_file() {
+        return Err(bad("output.compare", format!("\"{name}\", expected a scenario file (relative to this one)")));
+    }
+    Ok(Some(path))
 }
 
 /// The output files' names: plain names, written inside the output folder.

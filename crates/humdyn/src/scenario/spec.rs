@@ -517,10 +517,14 @@ pub struct OutputSpec {
     pub trajectory: String,
     /// The run's statistics (JSON).
     pub stats: String,
+    /// A scenario of a prescribed motion (a path relative to this file)
+    /// whose results a forward run is compared with: overlaid in the
+    /// `comparison` figure, their differences in `summary.json`.
+    pub compare: Option<String>,
 }
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec { trajectory: "timeseries.csv".into(), stats: "stats.json".into() }
+        OutputSpec { trajectory: "timeseries.csv".into(), stats: "stats.json".into(), compare: None }
     }
 }

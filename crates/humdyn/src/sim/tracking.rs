@@ -464,6 +464,11 @@ impl Tracking {
         reference.eval(model, t, q, vr, ar);
     }
 
+    /// A periodic reference's period, s (none for a held or still one).
+    pub fn reference_period(&self) -> Option<f64> {
+        self.reference.motion.as_ref().filter(|m| m.is_periodic()).map(KeyFrameMotion::duration)
+    }
+
     /// A reference that holds its ends: its first and last frame times,
     /// where the reference's rate and acceleration jump (breakpoints).
     pub fn reference_ends(&self) -> &[f64] {
