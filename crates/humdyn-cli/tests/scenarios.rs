@@ -273,6 +273,62 @@ fn columns(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<f64>
     out
 }
 
+/// Runs scenario `text` (in body coordinates) in `dir` as it is and in
+/// reduced coordinates: the two output folders.
+fn both_formulations(dir: &std::path::Path, text: &str) -> [std::path::PathBuf; 2] {
+    assert!(text.contains("formulation = \"body\""));
+    let reduced = text.replace("formulation = \"body\"", "formulation = \"reduced\"");
+    [("body", text), ("reduced", &reduced)].map(|(tag, body)| {
+        let path = dir.join(format!("{tag}.toml"));
+        std::fs::write(&path, body).unwrap();
+        let out = dir.join(tag);
+        succeeds(&["run", s(&path), "-o", s(&out)]);
+        out
+    })
+}
+
+/// The largest difference of columns `names` between two runs.
+fn worst(
+    a: &std::collections::BTreeMap<String, Vec<f64>>,
+    b: &std::collections::BTreeMap<String, Vec<f64>>,
+    names: &[&str],
+) -> f64 {
+    names.iter().map(|n| a[*n].iter().zip(&b[*n]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)).fold(0.0, f64::max)
+}
+
+#[test]
+fn the_high_bar_swing_agrees_between_the_formulations() {
+    // the hands closed on the bar: in reduced coordinates two closed
+    // chains of the constrained dynamics, in body coordinates ten rows of
+    // the DAE beside the joints'; the swing and the grips' forces the same
+    let text = std::fs::read_to_string(common::repo().join("scenarios/high-bar-swing.toml")).unwrap();
+    let body = text.replace("formulation = \"reduced\"", "formulation = \"body\"");
+    let dir = tmp("high_bar_both");
+    std::fs::create_dir_all(&dir).unwrap();
+    let runs = both_formulations(&dir, &body);
+    let (b, r) = (columns(&runs[0]), columns(&runs[1]));
+    let positions = worst(&b, &r, &["root_x", "root_y", "root_z", "com_x", "com_z", "hand_r_com_x", "foot_l_com_z"]);
+    let peak = b["grip_bar_palm_r_z"].iter().map(|x| x.abs()).fold(0.0, f64::max);
+    let forces = worst(
+        &b,
+        &r,
+        &[
+            "grip_bar_palm_r_x",
+            "grip_bar_palm_r_z",
+            "grip_bar_palm_l_z",
+            "wrist_r_reaction_fz",
+            "shoulder_l_reaction_fx",
+        ],
+    );
+    println!(
+        "high bar, body against reduced coordinates: positions within {positions:.2e} m, grips and reactions within {forces:.3} N (peak {peak:.0} N)"
+    );
+    assert!(positions < 1e-6, "{positions}");
+    assert!(forces < 1e-4 * peak, "{forces}");
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(runs[0].join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"]["met"], true, "{:#}", summary["outcome"]);
+}
+
 #[test]
 fn the_dae_walking_step_agrees_between_the_formulations_and_is_compared_with_the_prescribed_one() {
     // paper 001's step in body coordinates against the same run in reduced
@@ -288,27 +344,16 @@ fn the_dae_walking_step_agrees_between_the_formulations_and_is_compared_with_the
     std::fs::create_dir_all(&dir).unwrap();
     let prescribed = common::repo().join("scenarios/square-dance-walking-step.toml");
     std::fs::copy(prescribed, dir.join("square-dance-walking-step.toml")).unwrap();
-    let mut runs = vec![];
-    let reduced = short.replace("formulation = \"body\"", "formulation = \"reduced\"");
-    for (tag, body) in [("body", &short), ("reduced", &reduced)] {
-        let path = dir.join(format!("{tag}.toml"));
-        std::fs::write(&path, body).unwrap();
-        let out = dir.join(tag);
-        succeeds(&["run", s(&path), "-o", s(&out)]);
-        runs.push(out);
-    }
+    let runs = both_formulations(&dir, &short);
     let (b, r) = (columns(&runs[0]), columns(&runs[1]));
     assert_eq!(b["time"].len(), 81);
-    let worst = |names: &[&str]| {
-        names
-            .iter()
-            .map(|n| b[*n].iter().zip(&r[*n]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
-            .fold(0.0, f64::max)
-    };
-    let positions = worst(&["root_x", "root_y", "root_z", "com_x", "com_y", "com_z", "support_hip_height"]);
+    let positions = worst(&b, &r, &["root_x", "root_y", "root_z", "com_x", "com_y", "com_z", "support_hip_height"]);
     let peak = b["hip_r_reaction_fz"].iter().map(|x| x.abs()).fold(0.0, f64::max);
-    let reactions =
-        worst(&["hip_r_reaction_fz", "knee_r_reaction_fz", "ankle_l_reaction_fz", "grf_foot_r_z", "grf_foot_l_z"]);
+    let reactions = worst(
+        &b,
+        &r,
+        &["hip_r_reaction_fz", "knee_r_reaction_fz", "ankle_l_reaction_fz", "grf_foot_r_z", "grf_foot_l_z"],
+    );
     println!(
         "body against reduced coordinates: positions within {positions:.2e} m, reactions within {reactions:.3} N (peak {peak:.0} N)"
     );

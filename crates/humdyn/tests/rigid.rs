@@ -365,10 +365,13 @@ fn a_human_hanging_from_a_bar_swings_at_its_physical_pendulum_period() {
 }
 
 #[test]
-fn a_rod_held_by_a_revolute_grip_is_a_physical_pendulum() {
+fn a_rod_held_by_a_revolute_grip_is_a_physical_pendulum_in_both_formulations() {
     // a uniform rod of length L held at one end: T = 2π √(2L / 3g), with
-    // the finite-amplitude factor 1 + θ₀²/16; the grip's reaction at rest
-    // is the weight
+    // the finite-amplitude factor 1 + θ₀²/16; the grip carries the weight
+    // (on average over the swing, to O(θ₀²)); in reduced coordinates the
+    // grip closes a chain solved by the constrained dynamics, in body
+    // coordinates its rows join the joints' in the DAE (Gear's BDF) or in
+    // the index-1 form (RK45)
     use humdyn::contact::Grip;
     use humdyn::model::{BodySpec, JointType, ModelBuilder, ModelSpec};
     let (m, l, theta0) = (3.0, 1.2, 0.01f64);
@@ -390,34 +393,44 @@ fn a_rod_held_by_a_revolute_grip_is_a_physical_pendulum() {
     // the rod's top at the origin, turned by θ₀ about y
     let (s, c) = ((theta0 / 2.0).sin(), (theta0 / 2.0).cos());
     let q0 = [0.0, 0.0, 0.0, c, 0.0, s, 0.0];
-    let mut env = Environment::new();
-    env.add_handhold(&model, &q0, "bar", 1, Vector3::zeros(), Grip::Revolute { axis: Vector3::y() }).unwrap();
-    let mut forces = JointForces::new(&model);
-    forces.damping = false;
-    forces.contacts = Some(Contacts::new(&model, env).unwrap());
     let expected = 2.0 * std::f64::consts::PI * (2.0 * l / (3.0 * G)).sqrt() * (1.0 + theta0 * theta0 / 16.0);
-    let settings = Settings { duration: 3.2 * expected, ..rk45(0.0, 1e-11, 1000.0) };
-    let out = simulate(&model, forces, &settings, &q0, &[0.0; 6], &mut |_| {}).unwrap();
-    let (t, x) = (column(&out, "time"), column(&out, "rod_com_x"));
-    // downward crossings of x = 0, interpolated
-    let crossings: Vec<f64> = (1..t.len())
-        .filter(|&i| x[i - 1] > 0.0 && x[i] <= 0.0)
-        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * x[i - 1] / (x[i - 1] - x[i]))
-        .collect();
-    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
-    let y = column(&out, "rod_com_y");
-    let energy = column(&out, "total_energy");
-    let e_drift = energy.iter().fold(0.0f64, |d, e| d.max((e - energy[0]).abs()));
-    println!(
-        "rod on a revolute grip: period {measured:.9} s vs {expected:.9} s ({:+.1e}), out of plane {:.1e} m, energy drift {e_drift:.1e} J, grip drift {:.1e}",
-        measured / expected - 1.0,
-        y.iter().fold(0.0f64, |d, y| d.max(y.abs())),
-        out.max_constraint_drift
-    );
-    assert!((measured / expected - 1.0).abs() < 1e-5, "{measured} vs {expected}");
-    assert!(y.iter().all(|y| y.abs() < 1e-12));
-    assert!(e_drift < 1e-9 * m * G * l);
-    assert!(out.max_constraint_drift < 1e-10);
+    for (formulation, integrator) in [
+        (Formulation::Reduced, IntegratorKind::Rk45),
+        (Formulation::Body, IntegratorKind::Rk45),
+        (Formulation::Body, IntegratorKind::Bdf),
+    ] {
+        let mut env = Environment::new();
+        env.add_handhold(&model, &q0, "bar", 1, Vector3::zeros(), Grip::Revolute { axis: Vector3::y() }).unwrap();
+        let mut forces = JointForces::new(&model);
+        forces.damping = false;
+        forces.contacts = Some(Contacts::new(&model, env).unwrap());
+        let settings = Settings { duration: 3.2 * expected, formulation, integrator, ..rk45(0.0, 1e-11, 1000.0) };
+        let out = simulate(&model, forces, &settings, &q0, &[0.0; 6], &mut |_| {}).unwrap();
+        let (t, x) = (column(&out, "time"), column(&out, "rod_com_x"));
+        // downward crossings of x = 0, interpolated
+        let crossings: Vec<f64> = (1..t.len())
+            .filter(|&i| x[i - 1] > 0.0 && x[i] <= 0.0)
+            .map(|i| t[i - 1] + (t[i] - t[i - 1]) * x[i - 1] / (x[i - 1] - x[i]))
+            .collect();
+        let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+        let y = column(&out, "rod_com_y");
+        let energy = column(&out, "total_energy");
+        let e_drift = energy.iter().fold(0.0f64, |d, e| d.max((e - energy[0]).abs()));
+        let grip = column(&out, "grip_bar_z");
+        let mean_grip = grip.iter().sum::<f64>() / grip.len() as f64;
+        println!(
+            "rod on a revolute grip, {formulation:?} / {integrator:?}: period {measured:.9} s vs {expected:.9} s ({:+.1e}), out of plane {:.1e} m, energy drift {e_drift:.1e} J, grip drift {:.1e}, grip {:.6} of the weight",
+            measured / expected - 1.0,
+            y.iter().fold(0.0f64, |d, y| d.max(y.abs())),
+            out.max_constraint_drift,
+            mean_grip / (m * G)
+        );
+        assert!((measured / expected - 1.0).abs() < 1e-5, "{measured} vs {expected}");
+        assert!(y.iter().all(|y| y.abs() < 1e-12));
+        assert!(e_drift < 1e-9 * m * G * l, "{e_drift}");
+        assert!(out.max_constraint_drift < 1e-10);
+        assert!((mean_grip / (m * G) - 1.0).abs() < theta0 * theta0, "{mean_grip}");
+    }
 }
 
 #[test]

@@ -297,9 +297,15 @@ impl Environment {
     }
 
     /// Whether any contact is rigid or any handhold is present: the run
-    /// then has constraints (reduced coordinates only).
+    /// then has constraints.
     pub fn has_constraints(&self) -> bool {
         self.constraint_rows() > 0
+    }
+
+    /// Whether any contact is rigid (reduced coordinates only; handholds
+    /// are simulated in both formulations).
+    pub fn has_rigid_contacts(&self) -> bool {
+        self.contacts.iter().any(|c| c.law.rigid().is_some())
     }
 
     /// The most constraint rows the closed chains can have at once: three

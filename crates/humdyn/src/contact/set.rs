@@ -132,6 +132,12 @@ impl Contacts {
         &self.holds
     }
 
+    /// Sets what handhold `h` transmits (the body formulation's grip rows
+    /// solve it).
+    pub(crate) fn set_hold_reaction(&mut self, h: usize, reaction: HoldReaction) {
+        self.holds[h] = reaction;
+    }
+
     /// Builds the constraint rows of `set` at `(q, v)`: kinematics with the
     /// accelerations at `a = 0`, every contact's touch, then the rows.
     pub(crate) fn build_rows(&mut self, model: &Model, q: &[f64], v: &[f64], set: RowSet) {
@@ -211,9 +217,11 @@ impl Contacts {
     /// fixed surfaces and anchors take): each contact's force at its touch
     /// point on its body and the opposite on its surface's body, each
     /// handhold's force at its grip point and its moment on the holding
-    /// body. Compliant forces are current after [`Self::evaluate`], rigid
-    /// ones and the handholds' after the constrained dynamics solved them.
-    pub fn wrenches_on_bodies(&self, out: &mut [Force<f64>]) {
+    /// body (with `holds`; the body formulation's grips are constraint
+    /// rows, not applied forces). Compliant forces are current after
+    /// [`Self::evaluate`], rigid ones and the handholds' after the
+    /// constrained dynamics solved them.
+    pub fn wrenches_on_bodies(&self, out: &mut [Force<f64>], holds: bool) {
         out.iter_mut().for_each(|f| *f = Force::zero());
         for (c, r) in self.env.contacts.iter().zip(&self.reactions) {
             if r.force == Vector3::zeros() {
@@ -221,7 +229,7 @@ impl Contacts {
             }
             apply_pair(out, c.body, self.env.surfaces[c.surface].body, &r.touch.point, &r.force);
         }
-        for (h, r) in self.env.handholds.iter().zip(&self.holds) {
+        for (h, r) in self.env.handholds.iter().zip(&self.holds).filter(|_| holds) {
             let grip = self.data.placement[h.body].act_point(&h.point);
             out[h.body] += Force::at_point(&grip, &r.force, &r.moment);
         }

@@ -60,10 +60,10 @@ impl Scenario {
         let mut forces = joint_forces(&model, spec, base, &q0)?;
         if let Some(e) = &spec.environment {
             let contacts = environment(&model, e, &q0)?;
-            if contacts.has_constraints() && settings.formulation == Formulation::Body {
+            if contacts.environment().has_rigid_contacts() && settings.formulation == Formulation::Body {
                 return Err(bad(
                     "simulation.formulation",
-                    "rigid contacts and handholds are simulated in reduced coordinates: set formulation = \"reduced\"",
+                    "rigid contacts are simulated in reduced coordinates: set formulation = \"reduced\"",
                 )
                 .into());
             }

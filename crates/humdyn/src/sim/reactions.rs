@@ -44,7 +44,7 @@ impl NewtonEulerReactions {
     ) -> Result<(), crate::Error> {
         self.wrenches.clear();
         if let Some(c) = contacts {
-            c.wrenches_on_bodies(&mut self.forces);
+            c.wrenches_on_bodies(&mut self.forces, true);
             for (b, f) in self.forces.iter().enumerate().skip(1) {
                 if f.lin != Vector3::zeros() || f.ang != Vector3::zeros() {
                     // a world spatial force: its force through the origin

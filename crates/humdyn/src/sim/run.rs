@@ -105,9 +105,9 @@ pub fn simulate_with_stop(
             let mut int = SemiImplicitEuler::new(settings.step);
             drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
         }
-        (Formulation::Body, _) if forces.contacts.as_ref().is_some_and(|c| c.has_constraints()) => {
+        (Formulation::Body, _) if forces.contacts.as_ref().is_some_and(|c| c.environment().has_rigid_contacts()) => {
             Err(SimError::Environment(
-                "rigid contacts and handholds are simulated in reduced coordinates: set formulation = \"reduced\" (or give the contacts the compliant law)".into(),
+                "rigid contacts are simulated in reduced coordinates: set formulation = \"reduced\" (or give the contacts the compliant law)".into(),
             ))
         }
         (Formulation::Body, kind) => {

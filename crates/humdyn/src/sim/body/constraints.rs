@@ -20,12 +20,15 @@
 //! | spherical, Euler | 3 | point |
 //! | free, spring6 | 0 | (the spring joints act as forces) |
 //! | fixed | 6 | point, three dots |
+//! | handhold, spherical grip | 3 | point (the world's anchor, the grip point) |
+//! | handhold, revolute grip | 5 | point, two dots (the body's bar axis perpendicular to two world directions) |
 //!
 //! For every row the Jacobian with respect to `ν = (ṙ, ω)` of the two
 //! bodies (`Φ̇ = G ν`, 6 columns each) and the velocity-product term
 //! `γ = Ġ ν` of `Φ̈ = G ν̇ + γ` come in closed form:
 //! `ṗ = ṙ − R [a]× ω` and `p̈ = r̈ − R [a]× ω̇ + R (ω × (ω × a))`.
 
+use crate::contact::{Grip, Handhold};
 use crate::model::{JointType, Model};
 use nalgebra::{Matrix3, Vector3};
 
@@ -105,8 +108,11 @@ fn perpendiculars(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 }
 
 /// The constraints of every joint of `model`, in body order (body slot
-/// `b` is model body `b + 1`); returns them and the total row count.
-pub(crate) fn build(model: &Model) -> (Vec<JointConstraint>, usize) {
+/// `b` is model body `b + 1`), then of every handhold of `holds` (a joint
+/// to the world at the grip: its point, and for a revolute grip the
+/// holding body's bar axis kept on the world's, as a revolute joint's
+/// rows); returns them and the total row count.
+pub(crate) fn build(model: &Model, holds: &[Handhold]) -> (Vec<JointConstraint>, usize) {
     let mut out = vec![];
     let mut row = 0;
     for i in 1..model.nbodies() {
@@ -153,6 +159,23 @@ pub(crate) fn build(model: &Model) -> (Vec<JointConstraint>, usize) {
         };
         let n: usize = primitives.iter().map(Primitive::rows).sum();
         out.push(JointConstraint { parent: (p != 0).then(|| p - 1), child: i - 1, row, primitives });
+        row += n;
+    }
+    for h in holds {
+        let point = Primitive::Point { parent_arm: h.anchor, child_arm: h.point - model.inertias()[h.body].com() };
+        let primitives = match h.grip {
+            Grip::Spherical => vec![point],
+            Grip::Revolute { axis } => {
+                let (e1, e2) = perpendiculars(&axis);
+                vec![
+                    point,
+                    Primitive::Dot { u: e1, v: h.body_axis, c: 0.0 },
+                    Primitive::Dot { u: e2, v: h.body_axis, c: 0.0 },
+                ]
+            }
+        };
+        let n: usize = primitives.iter().map(Primitive::rows).sum();
+        out.push(JointConstraint { parent: None, child: h.body - 1, row, primitives });
         row += n;
     }
     (out, row)

@@ -31,7 +31,11 @@ pub struct BodyCoordinates<'m> {
     pub(super) inertia: Vec<Matrix3<f64>>,
     pub(super) inertia_inv: Vec<Matrix3<f64>>,
     pub(super) com: Vec<Vector3<f64>>,
+    /// The constraints: every joint's (one per body slot, in body order),
+    /// then every handhold's.
     pub(super) joints: Vec<JointConstraint>,
+    /// The handholds' names, in [`Self::joints`]' order after the joints.
+    pub(super) hold_names: Vec<String>,
     pub(super) nrows: usize,
     /// Constraint rows touching each body, with the block (0 parent, 1
     /// child) that holds the body's columns.
@@ -92,7 +96,10 @@ impl<'m> BodyCoordinates<'m> {
             inertia_inv.push(jinv);
             com.push(c);
         }
-        let (joints, nrows) = constraints::build(model);
+        // the handholds are rows of the same DAE: joints to the world
+        let holds = forces.contacts.as_ref().map_or(vec![], |c| c.environment().handholds.clone());
+        let hold_names = holds.iter().map(|h| h.name.clone()).collect();
+        let (joints, nrows) = constraints::build(model, &holds);
         let mut body_rows = vec![vec![]; n];
         for j in &joints {
             let rows: usize = j
@@ -116,6 +123,7 @@ impl<'m> BodyCoordinates<'m> {
             inertia_inv,
             com,
             joints,
+            hold_names,
             nrows,
             body_rows,
             sequences: vec![EulerSequence::XYZ; n],
@@ -268,7 +276,7 @@ impl<'m> BodyCoordinates<'m> {
             self.joint_applied[b] = [Vector3::zeros(); 2];
         }
         if let Some(contacts) = &self.forces.contacts {
-            contacts.wrenches_on_bodies(&mut self.contact_forces);
+            contacts.wrenches_on_bodies(&mut self.contact_forces, false);
             for b in 0..self.nbodies() {
                 let f = &self.contact_forces[b + 1];
                 let pose = &self.poses[b];

@@ -245,9 +245,17 @@ impl DaeSystem for BodyDae<'_> {
             format!("body `{}`'s {part}", names[b + 1])
         };
         let of_row = |r: usize, what: &str| {
-            let joint = self.body.joints.iter().find(|j| j.rows().contains(&r));
-            joint.map_or(format!("{what} of constraint row {r}"), |j| {
-                format!("{what} of joint `{}` (its row {})", self.body.model.joints()[j.child + 1].name(), r - j.row)
+            let nb = self.body.nbodies();
+            let found = self.body.joints.iter().enumerate().find(|(_, j)| j.rows().contains(&r));
+            found.map_or(format!("{what} of constraint row {r}"), |(k, j)| {
+                match self.body.hold_names.get(k.wrapping_sub(nb)) {
+                    Some(h) if k >= nb => format!("{what} of handhold `{h}` (its row {})", r - j.row),
+                    _ => format!(
+                        "{what} of joint `{}` (its row {})",
+                        self.body.model.joints()[j.child + 1].name(),
+                        r - j.row
+                    ),
+                }
             })
         };
         match i {

@@ -5,9 +5,11 @@
 //! the joint's own forces (springs, damping, limits, actuation: `τ` of the
 //! joint through `S (SᵀS)⁻¹`) they make what the parent exerts on the
 //! child, the same quantity as the reduced formulation's Newton–Euler
-//! joint wrench (paper 000 eq 8).
+//! joint wrench (paper 000 eq 8). A handhold's rows give the force and
+//! moment its grip takes likewise.
 
 use super::BodyCoordinates;
+use crate::contact::HoldReaction;
 use crate::integrate::SystemError;
 use nalgebra::Vector3;
 
@@ -22,7 +24,27 @@ impl BodyCoordinates<'_> {
         let (mut nudot, mut lambda) = (std::mem::take(&mut self.p_corr), std::mem::take(&mut self.p_lambda));
         let solved = self.accelerations(&mut nudot, &mut lambda);
         if solved.is_ok() {
-            for j in &self.joints {
+            let nb = self.nbodies();
+            // each handhold's grip: the force and moment its rows put on
+            // the holding body (world; the moment of a revolute grip's
+            // turning rows), for the recording
+            for (h, j) in self.joints[nb..].iter().enumerate() {
+                let pose = &self.poses[j.child];
+                let (mut force, mut body_moment) = (Vector3::zeros(), Vector3::zeros());
+                for (k, r) in j.rows().enumerate() {
+                    let g = &self.g[r][1];
+                    if k < 3 {
+                        force -= Vector3::new(g[0], g[1], g[2]) * lambda[r];
+                    } else {
+                        body_moment -= Vector3::new(g[3], g[4], g[5]) * lambda[r];
+                    }
+                }
+                let moment = pose.rot * body_moment;
+                if let Some(c) = self.forces.contacts.as_mut() {
+                    c.set_hold_reaction(h, HoldReaction { force, moment });
+                }
+            }
+            for j in &self.joints[..nb] {
                 let b = j.child;
                 let pose = &self.poses[b];
                 let (mut force, mut body_moment) = (Vector3::zeros(), Vector3::zeros());

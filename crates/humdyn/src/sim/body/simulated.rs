@@ -31,6 +31,12 @@ macro_rules! simulated_body_form {
                 let mut y = vec![0.0; $len(&*self)];
                 let (x, rest) = y.split_at_mut(n);
                 self.body.from_reduced(q, v, x, &mut rest[..n])?;
+                // onto the constraints (the joints hold by construction; a
+                // handhold's grip may not, nor its velocity: the smallest
+                // change of kinetic energy, as the reduced formulation's)
+                self.body
+                    .project(x, &mut rest[..n])
+                    .map_err(|e| SimError::Environment(format!("the start state: {}", e.message())))?;
                 Ok(y)
             }
 
