@@ -505,3 +505,50 @@ fn a_newton_failure_names_the_component_that_did_not_converge_and_what_was_tried
     assert!(text.contains("the unreachable multiplier"), "{text}");
     assert!(text.contains("steps tried from") && text.contains("freshly formed iteration matrix"), "{text}");
 }
+
+#[test]
+fn an_odes_jacobian_serves_every_step_size_and_outlives_a_restart() {
+    // an explicit ODE (∂F/∂ẏ = I): the iteration matrix c_j I − ∂f/∂y is
+    // formed again for each new c_j from the saved ∂f/∂y, a new Jacobian
+    // only every 50 steps or where Newton diverges; the answer is the test
+    // set's as before. By differences and in closed form alike.
+    let mu = 1000.0;
+    let reference = [1.706167732170483, -0.8928097010247975 / mu];
+    for source in [JacobianSource::FiniteDifference, JacobianSource::Auto] {
+        let mut sys = Explicit::new(VanDerPol { mu });
+        let mut b =
+            Bdf::new(BdfOptions { tolerances: Tolerances::new(1e-8, 1e-10), jacobian: source, ..Default::default() });
+        b.init(&mut sys, 0.0, &[2.0, 0.0]).unwrap();
+        run(&mut b, &mut sys, 1000.0);
+        // a restart half way: its first matrices come from the saved Jacobian
+        let (t, y) = (b.t(), b.y().to_vec());
+        let before = b.stats().jacobian_evals;
+        b.init(&mut sys, t, &y).unwrap();
+        for _ in 0..5 {
+            b.step(&mut sys, 2000.0).unwrap();
+        }
+        let after_restart = b.stats().jacobian_evals;
+        run(&mut b, &mut sys, 2000.0);
+        let s = b.stats();
+        let rel = [
+            (b.y()[0] - reference[0]).abs() / reference[0].abs(),
+            (b.y()[1] - reference[1]).abs() / reference[1].abs(),
+        ];
+        println!(
+            "{source:?}: {} steps, {} factorizations, {} Jacobians ({} in the 5 steps after the restart), errors {rel:?}",
+            s.steps,
+            s.factorizations,
+            s.jacobian_evals,
+            after_restart - before
+        );
+        assert!(rel[0] < 1e-6 && rel[1] < 1e-6, "relative errors {rel:?}");
+        assert_eq!(after_restart, before, "the restart keeps the saved Jacobian");
+        assert!(
+            s.jacobian_evals * 3 < s.factorizations,
+            "{} Jacobians for {} matrices",
+            s.jacobian_evals,
+            s.factorizations
+        );
+        assert!(s.jacobian_evals <= s.steps / 50 + s.convergence_failures + 2, "{s:?}");
+    }
+}

@@ -40,6 +40,7 @@ use super::{
     DaeSystem, EventHit, IntegrateError, Integrator, IntegratorState, Sparsity, Stats, StepReport, SystemError,
     Tolerances, check_positive, check_state, check_stop, wrms,
 };
+use nalgebra::DMatrix;
 
 /// How the iteration matrix is formed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -100,8 +101,11 @@ impl Default for BdfOptions {
 enum Matrix {
     /// To be formed before the next corrector iteration.
     Stale,
-    /// Formed during this step.
+    /// Formed during this step from a Jacobian evaluated for it.
     Fresh,
+    /// Formed during this step from the saved Jacobian `∂F/∂y` of an
+    /// earlier one (a system whose `∂F/∂ẏ` is the identity).
+    Reformed,
     /// Formed in an earlier step.
     Old,
 }
@@ -110,6 +114,9 @@ enum Matrix {
 const NPHI: usize = 7;
 /// Convergence-rate bound for reusing the iteration matrix (DASSL's XRATE).
 const XRATE: f64 = 0.25;
+/// Most steps a saved Jacobian `∂F/∂y` serves before it is evaluated
+/// again (CVODE's MSBJ).
+const MAX_JACOBIAN_AGE: usize = 50;
 
 /// The BDF integrator. Create with [`Bdf::new`], then [`Integrator::init`].
 #[derive(Clone, Debug)]
@@ -156,6 +163,15 @@ pub struct Bdf {
     tested: Vec<bool>,
     sparsity: Option<Sparsity>,
     lu: DenseLu,
+    /// Whether `∂F/∂ẏ = I` (an explicit ODE): the iteration matrix is then
+    /// `∂F/∂y + c_j I`, and `saved` (`∂F/∂y`, kept across restarts) serves
+    /// every `c_j` for up to [`MAX_JACOBIAN_AGE`] steps.
+    identity: bool,
+    saved: Option<DMatrix<f64>>,
+    saved_age: usize,
+    /// The next matrix must come from a newly evaluated Jacobian (the
+    /// iteration diverged with a reused one).
+    want_fresh: bool,
     events: EventState,
     interp: Vec<f64>,
     /// The component of the last Newton correction largest against its
@@ -204,6 +220,10 @@ impl Bdf {
             typical: vec![],
             tested: vec![],
             sparsity: None,
+            identity: false,
+            saved: None,
+            saved_age: 0,
+            want_fresh: false,
             lu: DenseLu::new(0),
             events: EventState::default(),
             interp: vec![],
@@ -263,9 +283,15 @@ impl Bdf {
         Ok(())
     }
 
-    /// Forms and factors the iteration matrix at the predicted point;
-    /// `Ok(false)` when it is singular.
-    fn form_matrix<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<bool, SystemError> {
+    /// Forms and factors the iteration matrix at the predicted point, from
+    /// the saved `∂F/∂y` where the system allows it and `fresh` does not
+    /// ask for a new one (then [`Matrix::Reformed`], else
+    /// [`Matrix::Fresh`]); `Ok(false)` when it is singular.
+    fn form_matrix<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, fresh: bool) -> Result<bool, SystemError> {
+        if self.identity {
+            return self.form_from_saved(sys, fresh);
+        }
+        self.matrix = Matrix::Fresh;
         self.stats.jacobian_evals += 1;
         let (t, cj) = (self.t, self.cj);
         let analytic = match self.opts.jacobian {
@@ -278,6 +304,65 @@ impl Bdf {
         }
         self.stats.factorizations += 1;
         Ok(self.lu.factor())
+    }
+
+    /// [`Self::form_matrix`] for a system with `∂F/∂ẏ = I`: `∂F/∂y`
+    /// evaluated (the system's own at `c_j = 0`, or by differences in `y`
+    /// alone) and saved when `fresh`, when there is none of this size, or
+    /// when it has served [`MAX_JACOBIAN_AGE`] steps; then `G = ∂F/∂y + c_j I`.
+    fn form_from_saved<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, fresh: bool) -> Result<bool, SystemError> {
+        let n = self.n;
+        let reuse = !fresh && self.saved_age < MAX_JACOBIAN_AGE && self.saved.as_ref().is_some_and(|s| s.nrows() == n);
+        let mut saved = self.saved.take().filter(|s| s.nrows() == n).unwrap_or_else(|| DMatrix::zeros(n, n));
+        if reuse {
+            self.matrix = Matrix::Reformed;
+        } else {
+            self.matrix = Matrix::Fresh;
+            self.stats.jacobian_evals += 1;
+            let analytic = match self.opts.jacobian {
+                JacobianSource::Auto => sys.iteration_matrix(self.t, &self.y, &self.yp, 0.0, &mut saved),
+                JacobianSource::FiniteDifference => None,
+            };
+            let r = match analytic {
+                Some(r) => r,
+                None => self.difference_in_y(sys, &mut saved),
+            };
+            if let Err(e) = r {
+                return Err(e);
+            }
+            self.saved_age = 0;
+        }
+        self.lu.a.copy_from(&saved);
+        for i in 0..n {
+            self.lu.a[(i, i)] += self.cj;
+        }
+        self.saved = Some(saved);
+        self.stats.factorizations += 1;
+        Ok(self.lu.factor())
+    }
+
+    /// `∂F/∂y` by finite differences in `y` alone (`ẏ` held), one column
+    /// per residual evaluation, from the residual at the predicted point
+    /// (in `delta`), into `out`.
+    fn difference_in_y<S: DaeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        out: &mut DMatrix<f64>,
+    ) -> Result<(), SystemError> {
+        let (t, n) = (self.t, self.n);
+        for j in 0..n {
+            let d = perturbation(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
+            let ys = self.y[j];
+            self.y[j] += d;
+            self.stats.function_evals += 1;
+            let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
+            self.y[j] = ys;
+            r?;
+            for i in 0..n {
+                out[(i, j)] = (self.e[i] - self.delta[i]) / d;
+            }
+        }
+        Ok(())
     }
 
     /// The iteration matrix by finite differences from the residual at the
@@ -536,10 +621,10 @@ impl Bdf {
                 break Correction::Failed(Some(e));
             }
             if self.matrix == Matrix::Stale {
-                self.matrix = Matrix::Fresh;
                 self.cj_old = self.cj;
                 self.s = 100.0;
-                match self.form_matrix(sys) {
+                let fresh = std::mem::take(&mut self.want_fresh);
+                match self.form_matrix(sys, fresh) {
                     Err(e) => break Correction::Failed(Some(e)),
                     Ok(false) => break Correction::Singular,
                     Ok(true) => failures.singular = 0,
@@ -549,8 +634,11 @@ impl Bdf {
                 Newton::Converged => break Correction::Converged,
                 Newton::Refused(e) => break Correction::Failed(Some(e)),
                 Newton::Diverged if self.matrix == Matrix::Fresh => break Correction::Failed(None),
-                // retry with a fresh matrix
-                Newton::Diverged => self.matrix = Matrix::Stale,
+                // retry with a fresh matrix, from a newly evaluated Jacobian
+                Newton::Diverged => {
+                    self.matrix = Matrix::Stale;
+                    self.want_fresh = true;
+                }
             }
         };
         self.matrix = if self.matrix == Matrix::Stale { Matrix::Stale } else { Matrix::Old };
@@ -674,6 +762,7 @@ impl Bdf {
         let kdiff = k as isize - self.k_old as isize;
         self.k_old = k;
         self.h_old = self.h;
+        self.saved_age += 1;
         self.stats.accepted(self.t, self.h, k);
         if estimates.knew + 1 == k || k == self.opts.max_order {
             self.start_up = false;
@@ -1048,6 +1137,10 @@ impl<S: DaeSystem + ?Sized> Integrator<S> for Bdf {
             vec![]
         };
         self.sparsity = sys.sparsity();
+        // a saved Jacobian outlives a restart (an event changes the forces
+        // a little; the first iteration that diverges on it replaces it)
+        self.identity = sys.identity_derivative();
+        self.want_fresh = false;
         if let Some(sp) = &self.sparsity
             && (sp.rows.len() != n || sp.rows.iter().flatten().any(|&i| i >= n))
         {

@@ -120,6 +120,13 @@ pub trait DaeSystem {
     ) -> Option<Result<(), SystemError>> {
         None
     }
+    /// Whether `∂F/∂ẏ` is the identity (an explicit ODE `ẏ = f(t, y)`
+    /// written as `F = ẏ − f`): the BDF then keeps `∂F/∂y` and forms the
+    /// iteration matrix `∂F/∂y + c_j I` for every new `c_j` without
+    /// evaluating it again. Asked once per initialisation. Default: false.
+    fn identity_derivative(&self) -> bool {
+        false
+    }
     /// The structure of the iteration matrix, for grouped finite
     /// differences. Asked once per initialisation.
     fn sparsity(&self) -> Option<Sparsity> {
@@ -259,6 +266,10 @@ impl<O: OdeSystem> DaeSystem for Explicit<O> {
 
     fn typical(&self, out: &mut [f64]) {
         self.ode.typical(out)
+    }
+
+    fn identity_derivative(&self) -> bool {
+        true
     }
 
     fn iteration_matrix(
