@@ -327,9 +327,7 @@ impl Bdf {
                 Some(r) => r,
                 None => self.difference_in_y(sys, &mut saved),
             };
-            if let Err(e) = r {
-                return Err(e);
-            }
+            r?;
             self.saved_age = 0;
         }
         self.lu.a.copy_from(&saved);
