@@ -10,7 +10,10 @@
 //! on the iteration matrix `G = ∂F/∂y + c_j ∂F/∂ẏ`. `G` is reused across
 //! steps while `c_j` stays within a factor (1 ± 0.25)^±1 of the value it
 //! was formed with and the iteration converges at rate below 0.9; it is
-//! refreshed otherwise. The local error `c_k ‖e‖` and the estimates at
+//! formed again otherwise, from the saved parts `∂F/∂y` and `∂F/∂ẏ` (the
+//! identity for an explicit ODE) for every new `c_j`, the parts themselves
+//! evaluated again after 50 accepted steps or when an iteration diverges
+//! or fails on them (as CVODE keeps its Jacobian); they outlive a restart. The local error `c_k ‖e‖` and the estimates at
 //! orders k−2…k+1 (`σ`-scaled differences) choose the next order and step.
 //!
 //! Algebraic components (the Lagrange multipliers of a DAE) enter the
@@ -110,6 +113,15 @@ enum Matrix {
     Old,
 }
 
+/// Which part of the iteration matrix a difference evaluates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Part {
+    /// `∂F/∂y`.
+    Value,
+    /// `∂F/∂ẏ`.
+    Rate,
+}
+
 /// Most differences kept: order 5 needs φ_0 … φ_6.
 const NPHI: usize = 7;
 /// Convergence-rate bound for reusing the iteration matrix (DASSL's XRATE).
@@ -164,10 +176,13 @@ pub struct Bdf {
     sparsity: Option<Sparsity>,
     lu: DenseLu,
     /// Whether `∂F/∂ẏ = I` (an explicit ODE): the iteration matrix is then
-    /// `∂F/∂y + c_j I`, and `saved` (`∂F/∂y`, kept across restarts) serves
-    /// every `c_j` for up to [`MAX_JACOBIAN_AGE`] steps.
+    /// `∂F/∂y + c_j I`.
     identity: bool,
+    /// `∂F/∂y`, saved (kept across restarts): with `saved_b` it serves
+    /// every `c_j` for up to [`MAX_JACOBIAN_AGE`] steps.
     saved: Option<DMatrix<f64>>,
+    /// `∂F/∂ẏ`, saved with `saved` (none where it is the identity).
+    saved_b: Option<DMatrix<f64>>,
     saved_age: usize,
     /// The next matrix must come from a newly evaluated Jacobian (the
     /// iteration diverged with a reused one).
@@ -222,6 +237,7 @@ impl Bdf {
             sparsity: None,
             identity: false,
             saved: None,
+            saved_b: None,
             saved_age: 0,
             want_fresh: false,
             lu: DenseLu::new(0),
@@ -283,137 +299,126 @@ impl Bdf {
         Ok(())
     }
 
-    /// Forms and factors the iteration matrix at the predicted point, from
-    /// the saved `∂F/∂y` where the system allows it and `fresh` does not
-    /// ask for a new one (then [`Matrix::Reformed`], else
-    /// [`Matrix::Fresh`]); `Ok(false)` when it is singular.
+    /// Forms and factors the iteration matrix `G = ∂F/∂y + c_j ∂F/∂ẏ` at
+    /// the predicted point from the saved parts (then [`Matrix::Reformed`]),
+    /// or from parts evaluated and saved when `fresh` asks for new ones,
+    /// when there are none of this size, or when they have served
+    /// [`MAX_JACOBIAN_AGE`] steps (then [`Matrix::Fresh`]); `Ok(false)` when
+    /// `G` is singular. `∂F/∂ẏ` is the identity where the system says so
+    /// ([`DaeSystem::identity_derivative`]).
     fn form_matrix<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, fresh: bool) -> Result<bool, SystemError> {
-        if self.identity {
-            return self.form_from_saved(sys, fresh);
-        }
-        self.matrix = Matrix::Fresh;
-        self.stats.jacobian_evals += 1;
-        let (t, cj) = (self.t, self.cj);
-        let analytic = match self.opts.jacobian {
-            JacobianSource::Auto => sys.iteration_matrix(t, &self.y, &self.yp, cj, &mut self.lu.a),
-            JacobianSource::FiniteDifference => None,
-        };
-        match analytic {
-            Some(r) => r?,
-            None => self.difference_matrix(sys)?,
-        }
-        self.stats.factorizations += 1;
-        Ok(self.lu.factor())
-    }
-
-    /// [`Self::form_matrix`] for a system with `∂F/∂ẏ = I`: `∂F/∂y`
-    /// evaluated (the system's own at `c_j = 0`, or by differences in `y`
-    /// alone) and saved when `fresh`, when there is none of this size, or
-    /// when it has served [`MAX_JACOBIAN_AGE`] steps; then `G = ∂F/∂y + c_j I`.
-    fn form_from_saved<S: DaeSystem + ?Sized>(&mut self, sys: &mut S, fresh: bool) -> Result<bool, SystemError> {
         let n = self.n;
-        let reuse = !fresh && self.saved_age < MAX_JACOBIAN_AGE && self.saved.as_ref().is_some_and(|s| s.nrows() == n);
-        let mut saved = self.saved.take().filter(|s| s.nrows() == n).unwrap_or_else(|| DMatrix::zeros(n, n));
-        if reuse {
+        let sized = |m: &Option<DMatrix<f64>>| m.as_ref().is_some_and(|m| m.nrows() == n);
+        let have = sized(&self.saved) && (self.identity || sized(&self.saved_b));
+        if !fresh && have && self.saved_age < MAX_JACOBIAN_AGE {
             self.matrix = Matrix::Reformed;
         } else {
             self.matrix = Matrix::Fresh;
             self.stats.jacobian_evals += 1;
-            let analytic = match self.opts.jacobian {
-                JacobianSource::Auto => sys.iteration_matrix(self.t, &self.y, &self.yp, 0.0, &mut saved),
-                JacobianSource::FiniteDifference => None,
-            };
-            let r = match analytic {
-                Some(r) => r,
-                None => self.difference_in_y(sys, &mut saved),
-            };
+            let mut a = self.saved.take().filter(|m| m.nrows() == n).unwrap_or_else(|| DMatrix::zeros(n, n));
+            let mut b = self.saved_b.take().filter(|m| m.nrows() == n).unwrap_or_else(|| DMatrix::zeros(n, n));
+            let r = self.evaluate_parts(sys, &mut a, &mut b);
+            self.saved = Some(a);
+            self.saved_b = (!self.identity).then_some(b);
+            if r.is_err() {
+                self.saved = None;
+            }
             r?;
             self.saved_age = 0;
         }
-        self.lu.a.copy_from(&saved);
-        for i in 0..n {
-            self.lu.a[(i, i)] += self.cj;
+        let (Some(a), cj) = (&self.saved, self.cj) else { return Ok(false) };
+        self.lu.a.copy_from(a);
+        match &self.saved_b {
+            Some(b) if !self.identity => self.lu.a.zip_apply(b, |g, b| *g += cj * b),
+            _ => (0..n).for_each(|i| self.lu.a[(i, i)] += cj),
         }
-        self.saved = Some(saved);
         self.stats.factorizations += 1;
         Ok(self.lu.factor())
     }
 
-    /// `∂F/∂y` by finite differences in `y` alone (`ẏ` held), one column
-    /// per residual evaluation, from the residual at the predicted point
-    /// (in `delta`), into `out`.
-    fn difference_in_y<S: DaeSystem + ?Sized>(
+    /// `∂F/∂y` into `a` and, unless the system's is the identity,
+    /// `∂F/∂ẏ` into `b`: the system's own (its iteration matrix at `c_j = 0`
+    /// and 1), or finite differences in `y` alone and in `ẏ` alone.
+    fn evaluate_parts<S: DaeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        a: &mut DMatrix<f64>,
+        b: &mut DMatrix<f64>,
+    ) -> Result<(), SystemError> {
+        if self.opts.jacobian == JacobianSource::Auto
+            && let Some(r) = sys.iteration_matrix(self.t, &self.y, &self.yp, 0.0, a)
+        {
+            r?;
+            if !self.identity {
+                if let Some(r) = sys.iteration_matrix(self.t, &self.y, &self.yp, 1.0, b) {
+                    r?;
+                    *b -= &*a;
+                    return Ok(());
+                }
+                return self.differences(sys, b, Part::Rate);
+            }
+            return Ok(());
+        }
+        self.differences(sys, a, Part::Value)?;
+        if self.identity { Ok(()) } else { self.differences(sys, b, Part::Rate) }
+    }
+
+    /// One part of the iteration matrix by finite differences from the
+    /// residual at the predicted point (in `delta`), perturbing `y` (ẏ
+    /// held) or `ẏ` (y held): the columns of each group of the system's
+    /// sparsity pattern together, or one column per evaluation when it has
+    /// none. Column `j` of `y` is perturbed by
+    /// [`perturbation`]; of `ẏ`, by that times `c_j`.
+    fn differences<S: DaeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
         out: &mut DMatrix<f64>,
+        part: Part,
     ) -> Result<(), SystemError> {
-        let (t, n) = (self.t, self.n);
-        for j in 0..n {
-            let d = perturbation(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
-            let ys = self.y[j];
-            self.y[j] += d;
-            self.stats.function_evals += 1;
-            let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
-            self.y[j] = ys;
-            r?;
-            for i in 0..n {
-                out[(i, j)] = (self.e[i] - self.delta[i]) / d;
+        let (t, n, cj) = (self.t, self.n, self.cj);
+        out.fill(0.0);
+        let singles: Vec<Vec<usize>>;
+        let groups = match &self.sparsity {
+            Some(sp) => &sp.groups,
+            None => {
+                singles = (0..n).map(|j| vec![j]).collect();
+                &singles
             }
-        }
-        Ok(())
-    }
-
-    /// The iteration matrix by finite differences from the residual at the
-    /// predicted point (in `delta`): the columns of each group of the
-    /// system's sparsity pattern perturbed together, or one column per
-    /// evaluation when it has none ([`Bdf::difference_columns`]).
-    fn difference_matrix<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SystemError> {
-        let Some(sp) = &self.sparsity else {
-            return self.difference_columns(sys);
         };
-        let (t, cj) = (self.t, self.cj);
-        self.lu.a.fill(0.0);
-        for group in &sp.groups {
+        for group in groups {
             for &j in group {
                 let d = perturbation(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
-                self.work[j] = d; // the perturbation, kept until the columns are filled
-                self.y[j] += d;
-                self.yp[j] += cj * d;
+                let d = if part == Part::Rate { d * cj } else { d };
+                self.work[j] = d;
+                match part {
+                    Part::Value => self.y[j] += d,
+                    Part::Rate => self.yp[j] += d,
+                }
             }
             self.stats.function_evals += 1;
             let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
             for &j in group {
                 let d = self.work[j];
-                self.y[j] -= d;
-                self.yp[j] -= cj * d;
+                match part {
+                    Part::Value => self.y[j] -= d,
+                    Part::Rate => self.yp[j] -= d,
+                }
                 if r.is_ok() {
-                    for &i in &sp.rows[j] {
-                        self.lu.a[(i, j)] = (self.e[i] - self.delta[i]) / d;
+                    match &self.sparsity {
+                        Some(sp) => {
+                            for &i in &sp.rows[j] {
+                                out[(i, j)] = (self.e[i] - self.delta[i]) / d;
+                            }
+                        }
+                        None => {
+                            for i in 0..n {
+                                out[(i, j)] = (self.e[i] - self.delta[i]) / d;
+                            }
+                        }
                     }
                 }
             }
             r?;
-        }
-        Ok(())
-    }
-
-    /// The iteration matrix by finite differences, one column per residual
-    /// evaluation.
-    fn difference_columns<S: DaeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SystemError> {
-        let (t, cj, n) = (self.t, self.cj, self.n);
-        for j in 0..n {
-            let d = perturbation(self.y[j], self.yp[j], self.wt[j].max(self.typical[j]), self.h);
-            let (ys, yps) = (self.y[j], self.yp[j]);
-            self.y[j] += d;
-            self.yp[j] += cj * d;
-            self.stats.function_evals += 1;
-            let r = sys.residual(t, &self.y, &self.yp, &mut self.e);
-            self.y[j] = ys;
-            self.yp[j] = yps;
-            r?;
-            for i in 0..n {
-                self.lu.a[(i, j)] = (self.e[i] - self.delta[i]) / d;
-            }
         }
         Ok(())
     }
@@ -493,7 +498,10 @@ impl Bdf {
                     }
                     Failure::ErrorTest(estimates)
                 }
-                Correction::Singular => Failure::Singular,
+                Correction::Singular => {
+                    failures.singular_component = self.lu.degenerate.map(|i| sys.component_name(i));
+                    Failure::Singular
+                }
                 Correction::Failed(Some(SystemError::Stop(message))) => {
                     self.t = t_old;
                     self.restore();
@@ -509,6 +517,10 @@ impl Bdf {
                     Failure::Convergence(reason)
                 }
             };
+            // a failed iteration tries again with a newly evaluated Jacobian
+            if !matches!(failure, Failure::ErrorTest(_)) {
+                self.want_fresh = true;
+            }
             self.reject(t_old, failure, &mut failures)?;
         }
     }
@@ -893,7 +905,11 @@ impl Bdf {
         failures.singular += 1;
         self.h *= 0.25;
         if failures.singular >= 3 {
-            return Err(IntegrateError::Singular { t: t_old, h: self.h });
+            return Err(IntegrateError::Singular {
+                t: t_old,
+                h: self.h,
+                component: failures.singular_component.take(),
+            });
         }
         Ok(())
     }
@@ -1036,6 +1052,8 @@ struct Failures {
     error_test: usize,
     convergence: usize,
     singular: usize,
+    /// The component the last singular matrix had no entry for.
+    singular_component: Option<String>,
     last_reason: Option<String>,
     /// The step of the first convergence failure in a row.
     first_h: f64,

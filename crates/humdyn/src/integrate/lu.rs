@@ -17,17 +17,27 @@ pub(crate) struct DenseLu {
     piv: Vec<usize>,
     row_scale: Vec<f64>,
     col_scale: Vec<f64>,
+    /// After a failed [`DenseLu::factor`]: the row or column with no
+    /// usable entry (a zero row or column, or the column of a zero pivot).
+    pub(crate) degenerate: Option<usize>,
 }
 
 impl DenseLu {
     pub(crate) fn new(n: usize) -> Self {
-        DenseLu { a: DMatrix::zeros(n, n), piv: vec![0; n], row_scale: vec![1.0; n], col_scale: vec![1.0; n] }
+        DenseLu {
+            a: DMatrix::zeros(n, n),
+            piv: vec![0; n],
+            row_scale: vec![1.0; n],
+            col_scale: vec![1.0; n],
+            degenerate: None,
+        }
     }
 
     /// Factors `a` in place; `false` when a pivot is zero (singular).
     pub(crate) fn factor(&mut self) -> bool {
         let n = self.a.nrows();
         let a = self.a.as_mut_slice(); // column-major
+        self.degenerate = None;
         // equilibrate: rows, then columns
         self.row_scale.iter_mut().for_each(|r| *r = 0.0);
         for j in 0..n {
@@ -35,8 +45,9 @@ impl DenseLu {
                 self.row_scale[i] = self.row_scale[i].max(a[j * n + i].abs());
             }
         }
-        for r in self.row_scale.iter_mut() {
+        for (i, r) in self.row_scale.iter_mut().enumerate() {
             if !(r.is_finite() && *r > 0.0) {
+                self.degenerate = Some(i);
                 return false;
             }
             *r = 1.0 / *r;
@@ -49,6 +60,7 @@ impl DenseLu {
                 m = m.max(x.abs());
             }
             if m == 0.0 {
+                self.degenerate = Some(j);
                 return false;
             }
             self.col_scale[j] = 1.0 / m;
@@ -66,6 +78,7 @@ impl DenseLu {
             }
             self.piv[k] = p;
             if best == 0.0 || !best.is_finite() {
+                self.degenerate = Some(k);
                 return false;
             }
             if p != k {

@@ -70,12 +70,15 @@ pub enum IntegrateError {
         last_reason: Option<String>,
     },
     /// The iteration matrix stayed singular.
-    #[error("the iteration matrix is singular at t = {t} s (step {h:e} s)")]
+    #[error("the iteration matrix is singular at t = {t} s (step {h:e} s){}", component.as_ref().map_or(String::new(), |c| format!(": nothing in it determines {c} (its row or column is empty)")))]
     Singular {
         /// Time of the last accepted solution.
         t: f64,
         /// The last step tried.
         h: f64,
+        /// The component whose row or column of the matrix was empty, by
+        /// the system's name for it ([`DaeSystem::component_name`]).
+        component: Option<String>,
     },
     /// The step size fell below the smallest one allowed.
     #[error("the step size {h:e} s fell below the minimum {h_min:e} s at t = {t} s{}", reason.as_ref().map(|r| format!(" (the system reported: {r})")).unwrap_or_default())]
