@@ -658,10 +658,11 @@ fn body_coordinates_handle_each_limit_event_once() {
         run(&model, JointForces::new(&model), &s, q0.as_slice(), v0.as_slice()).limit_events
     });
     println!("limit events: reduced {}, body {}", events[0], events[1]);
-    // (a 3-dof limit whose distance jumps by 2π where its angles wrap
-    // still fires a few twice: 144 against 136, which is also what RK45 at
-    // rtol 1e-11 finds in reduced coordinates)
-    assert!(events[1] <= events[0] + events[0] / 15, "{events:?}");
+    // (and a suspended 3-dof limit, whose reading jumps by 2|d| where it
+    // comes back into force, was found back across zero by the restart's
+    // projection and handled twice: 144 against 136, the count RK45 finds
+    // at rtol 1e-11 in reduced coordinates; now 138)
+    assert!(events[1] <= events[0] + events[0] / 20, "{events:?}");
 }
 
 #[test]

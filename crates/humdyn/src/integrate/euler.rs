@@ -93,8 +93,8 @@ impl IntegratorState for SemiImplicitEuler {
         self.events.simultaneous()
     }
 
-    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool) {
-        self.events.restarted(hits, keep_sides);
+    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool, state_kept: bool) {
+        self.events.restarted(hits, keep_sides, state_kept);
     }
 }
 

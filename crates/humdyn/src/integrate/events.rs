@@ -67,7 +67,7 @@ impl EventState {
     /// projects the state onto its constraints, a round-off move that would
     /// otherwise carry the function past its root unseen (a symmetric
     /// body's second limit, reached a nanosecond after the first).
-    pub(crate) fn restarted(&mut self, hits: &[EventHit], keep_sides: bool) {
+    pub(crate) fn restarted(&mut self, hits: &[EventHit], keep_sides: bool, state_kept: bool) {
         if keep_sides && self.restart {
             for (i, (new, old)) in self.g_lo.iter_mut().zip(&self.g_mid).enumerate() {
                 let across = *old != 0.0 && (*old > 0.0) != (*new > 0.0) && new.abs() <= SETTLED;
@@ -79,7 +79,7 @@ impl EventState {
         for h in hits {
             if let (Some(g), Some(&fresh)) = (self.g_lo.get_mut(h.index), self.g_hi.get(h.index)) {
                 let back = if h.direction < 0 { fresh > 0.0 } else { fresh < 0.0 };
-                *g = if back && fresh.abs() <= SETTLED { 0.0 } else { fresh };
+                *g = if back && (state_kept || fresh.abs() <= SETTLED) { 0.0 } else { fresh };
             }
         }
     }
@@ -235,14 +235,22 @@ mod tests {
         let mut ev = EventState::new(1);
         ev.start(0.3, |g| f(0.3, g));
         assert!(ev.clone().locate(0.5, f).is_some(), "found again without settling");
-        ev.restarted(&[hit], true);
+        ev.restarted(&[hit], true, false);
         assert!(ev.locate(0.5, f).is_none());
         // one further than SETTLED is a crossing still to come
         let f = |t: f64, g: &mut [f64]| g[0] = t - 0.3 - 1e-3;
         let mut ev = EventState::new(1);
         ev.start(0.3, |g| f(0.3, g));
-        ev.restarted(&[hit], true);
+        ev.restarted(&[hit], true, false);
         assert!((ev.locate(0.5, f).unwrap().t - 0.301).abs() < 1e-12);
+        // unless the handling kept the state (a joint limit engaged): then
+        // the handled crossing is not found a second time, however far the
+        // function was found back (a suspended 3-dof limit's reading jumps
+        // by 2|d| where it comes back into force)
+        let mut ev = EventState::new(1);
+        ev.start(0.3, |g| f(0.3, g));
+        ev.restarted(&[hit], true, true);
+        assert!(ev.locate(0.5, f).is_none());
     }
 
     #[test]
@@ -263,10 +271,10 @@ mod tests {
         assert_eq!(hit.index, 0);
         let mut lost = ev.clone();
         lost.start(hit.t, |g| moved(hit.t, g));
-        lost.restarted(&[hit], false);
+        lost.restarted(&[hit], false, false);
         assert!(lost.locate(1.0, f).is_none(), "without keep_sides the root is behind the restart");
         ev.start(hit.t, |g| moved(hit.t, g));
-        ev.restarted(&[hit], true);
+        ev.restarted(&[hit], true, false);
         assert_eq!(ev.locate(1.0, f).expect("the second root").index, 1);
     }
 

@@ -285,7 +285,10 @@ pub trait IntegratorState {
     /// functions count as crossed, and with `keep_sides` (the handling
     /// changed no other function's meaning) no other function is carried
     /// across zero by the restart's round-off (see the events module).
-    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool);
+    /// With `state_kept` (the handling moved no state and changed no
+    /// status: joint limits engaged or released) a handled function found
+    /// back on the side it came from counts as at its root, however far.
+    fn restarted(&mut self, hits: &[EventHit], keep_sides: bool, state_kept: bool);
 }
 
 /// A time integrator for systems of type `S`.

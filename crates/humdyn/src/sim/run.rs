@@ -236,10 +236,11 @@ fn drive<S: Simulated, I: Integrator<S>>(
             // would lie behind it
             hits.clear();
             hits.extend(event.into_iter().chain(int.simultaneous_events().iter().copied()));
-            let mut keep_sides = true;
+            let (mut keep_sides, mut state_kept) = (true, true);
             for (k, hit) in hits.iter().enumerate() {
-                let (unchanged, settled) = handle_event(sys, &model, hit, t, &mut y, &mut out, &mut tally)?;
+                let (unchanged, settled, kept) = handle_event(sys, &model, hit, t, &mut y, &mut out, &mut tally)?;
                 keep_sides &= unchanged;
+                state_kept &= kept;
                 if settled {
                     hits.truncate(k + 1);
                     break;
@@ -247,7 +248,7 @@ fn drive<S: Simulated, I: Integrator<S>>(
             }
             // at a breakpoint the forces' slope jumps: no history across it
             int.init(sys, t, &y).map_err(fail(t))?;
-            int.restarted(&hits, keep_sides);
+            int.restarted(&hits, keep_sides, state_kept && !at_break);
             out.take_until(sys, int, &model, t, true).map_err(fail(t))?;
         }
         if sys.forces().contacts.is_some() {
@@ -352,8 +353,10 @@ impl Breakpoints {
 /// Handles the event `hit` at time `t` (state `y`, changed as the event
 /// requires): counts the limit events, impacts and re-parameterisations,
 /// and records the contacts' status changes with the velocities they
-/// happened at. Returns [`super::Handled::others_unchanged`] and
-/// [`super::Handled::settled`].
+/// happened at. Returns [`super::Handled::others_unchanged`],
+/// [`super::Handled::settled`], and whether the event only engaged or
+/// released joint limits (no state moved, no status changed: the
+/// integrator's `state_kept`).
 fn handle_event<S: Simulated>(
     sys: &mut S,
     model: &Model,
@@ -362,9 +365,12 @@ fn handle_event<S: Simulated>(
     y: &mut [f64],
     out: &mut Sampler,
     tally: &mut Tally,
-) -> Result<(bool, bool), SimError> {
+) -> Result<(bool, bool, bool), SimError> {
     let handled = sys.event(hit, y)?;
-    let flags = (handled.others_unchanged, handled.settled);
+    // a joint limit engaged or released, nothing else: no state moved
+    let kept =
+        handled.limit && handled.contacts.is_empty() && handled.impacts.is_empty() && handled.reparameterizations == 0;
+    let flags = (handled.others_unchanged, handled.settled, kept);
     tally.limit_events += handled.limit as u64;
     tally.impacts.extend(handled.impacts);
     tally.reparameterizations += handled.reparameterizations as u64;
