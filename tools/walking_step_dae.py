@@ -223,7 +223,13 @@ statistic = "value"
 max = 0.01
 
 [[check]]
-name = "always on at least one foot (least total vertical ground reaction, body weights)"
+name = "always on at least one foot (flight phases: every foot contact open)"
+column = "flight_phases"
+statistic = "value"
+max = 0
+
+[[check]]
+name = "the least total vertical ground reaction in single support (body weights)"
 column = "single_support_min_vertical_grf_bw"
 statistic = "value"
 min = 0.1

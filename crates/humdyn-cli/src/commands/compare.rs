@@ -9,7 +9,8 @@
 //!
 //! The prescribed run's samples are interpolated linearly to the forward
 //! run's times; samples where either is undefined (the hip height in
-//! flight, times past the other's end) are left out.
+//! flight, times past the other's end) are left out, and a quantity with
+//! no sample left is not compared.
 
 use crate::figures::Figure;
 use crate::plot::{self, Dash, HLine, Layout, LegendEntry, Panel, Series, palette};
@@ -164,6 +165,9 @@ pub fn compare(
     for pair in &PAIRS {
         let Some([a, b]) = series(pair, forward, reference) else { continue };
         let d = differences(&a, &b);
+        if d["samples"] == 0 {
+            continue;
+        }
         lines.push_str(&format!(
             "  {}: RMS difference {:.4} {unit} (about the means {:.4} {unit}; prescribed RMS {:.4}), r {:.2}\n",
             pair.title,

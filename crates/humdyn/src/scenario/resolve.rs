@@ -404,7 +404,7 @@ fn tracking(model: &Model, a: &ActuationSpec, q0: &[f64]) -> Result<Tracking, Sp
         None if t.follows_root(model) => {
             return Err(bad(
                 "actuation.reference.coordinates",
-                "the root's position is followed by residual actuators only (give `residuals`); the joints drive the rest",
+                "the root's position and the pelvis's angles are followed by residual actuators only (give `residuals`); the joints drive the rest",
             ));
         }
         None => {}
