@@ -145,17 +145,18 @@ the ground reactions estimated) in the comparison figure, and
 summary.json's comparison states the differences.
 """
 expected = """
-The supporting hip rises and falls by some 4 cm, with two lows in the
+The supporting hip rises and falls by some 4.5 cm, with two lows in the
 cycle, as the prescribed step's does: the Fig. 3 curve's shape within
-9 mm RMS of the prescribed one, the whole curve 1.1 cm lower (the path's
+3 mm RMS of the prescribed one, the whole curve 1.3 cm lower (the path's
 2 cm less what the soles sink). The body walks at the prescribed speed,
 always on at least one foot. The ground reactions are a tracked motion's,
-not a measured gait's: the right heel touches at once, bounces off at
-0.06 s and lands at 0.14 s (the prescribed placement rolls it down at
-t = 0 on a rocker 2 cm below its contact point), and with the legs held
-to their key frames each heel strike peaks at some 2.2-2.3 body weights
-(1.7 in the prescribed step); the joint moments follow, and the residual
-actuators give some 100 N and 100 N·m RMS.
+not a measured gait's: the run starts with the left sole sunk into the
+ground (2.3 body weights for the first instants, the path being 2 cm
+lower than the prescribed one it starts from), the right heel takes the
+load by 0.14 s, and with the legs held to their key frames the left heel
+strike peaks at some 1.6 body weights (1.4 in the prescribed step); the
+joint moments follow, and the residual actuators give some 50 N and
+50 N·m RMS.
 """
 
 [body]

@@ -9,33 +9,13 @@ mod common;
 use common::{fails, s, succeeds, tmp};
 
 /// The checks of the walking scenarios that the prescribed motions do not
-/// meet yet: the heel strike and the sagittal plane ask the root for
-/// outside help (issue 16 is open on these; the values are in the run's
-/// summary and in docs/motion.md). Every other check of every shipped scenario must be
+/// meet yet: on the walk, the heel strike comes late on the humdyn body
+/// and the load passes between the feet in less time than the trial's
+/// (issue 16 is open on these; the values are in the run's summary and in
+/// docs/motion.md). Every other check of every shipped scenario must be
 /// met, and each of these must still be checked and reported.
-const KNOWN_GAPS: &[(&str, &[&str])] = &[
-    (
-        "square-dance-walking-step.toml",
-        &[
-            "the supporting hip's rise and fall over the cycle (m)",
-            "total vertical ground reaction, maximum (BW)",
-            "either foot's horizontal ground reaction |F_x| (BW)",
-            "peak knee moment (N·m/kg)",
-            "peak hip moment (N·m/kg)",
-            "largest jump of a sagittal moment (N·m/kg per 5 ms)",
-            "root residual moment, RMS (N·m/kg)",
-        ],
-    ),
-    (
-        "walking.toml",
-        &[
-            "total vertical ground reaction, maximum (BW)",
-            "either foot's horizontal ground reaction |F_x| (BW)",
-            "peak hip moment (N·m/kg)",
-            "root residual moment, RMS (N·m/kg)",
-        ],
-    ),
-];
+const KNOWN_GAPS: &[(&str, &[&str])] =
+    &[("walking.toml", &["peak hip moment (N·m/kg)", "root residual moment, RMS (N·m/kg)"])];
 
 /// The outcome of scenario `name`'s run: every check not among its known
 /// gaps met, every known gap checked.

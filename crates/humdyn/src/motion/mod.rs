@@ -74,7 +74,7 @@ pub use gait::{
 };
 pub use keyframes::{KeyFrameMotion, KeyFrames};
 pub use markers::Markers;
-pub use planted::{FADE, Planted, plant};
+pub use planted::{Planted, plant};
 pub use prescribed::{PELVIS_ANGLES, PrescribedMotion, Source, pelvis_angular_velocity, pelvis_orientation};
 pub use rocker::{END_RADIUS, FLAT_WIDTH};
 pub use skeletal::{Channel, SkeletalJoint, SkeletalMotion};

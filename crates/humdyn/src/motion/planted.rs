@@ -5,15 +5,18 @@
 //! force does not produce control action", the body carried by the
 //! supporting leg; paper 000's chains close as the feet touch the ground).
 //!
-//! **Rolling.** Each foot rolls on its heel–toe rocker
-//! ([`super::rocker`]). At every frame the joint angles and the root's
-//! orientation come from the motion; in single support the root is
-//! translated so that the supporting foot's contact point lies on the
-//! ground (vertically) and on the ground point it has rolled to
-//! (horizontally): without slipping, that point advances along the foot's
-//! heading by the arc length s(θ) = ∫ ρ dθ rolled since the previous frame.
-//! The swinging foot plays no part: how deep it reaches below the ground is
-//! recorded.
+//! **Rolling.** Each foot rolls on its heel–metatarsal rocker
+//! ([`super::rocker`]): from the heel to the metatarsal heads, about which
+//! the forefoot rocker pivots while the toes stay flat (Perry's heel,
+//! ankle and forefoot rockers; the foot is one rigid segment, as in the
+//! gait models whose inverse kinematics give measured angles). At every
+//! frame the joint angles and the root's orientation come from the
+//! motion; in single support the root is translated so that the
+//! supporting foot's contact point lies on the ground (vertically) and on
+//! the ground point it has rolled to (horizontally): without slipping,
+//! that point advances along the foot's heading by the arc length
+//! s(θ) = ∫ ρ dθ rolled since the previous frame. The swinging foot plays
+//! no part: how deep it reaches below the ground is recorded.
 //!
 //! **Double support: the chain closes.** When the support changes (the
 //! motion says when; where it does not, the foot whose lowest sole point is
@@ -21,21 +24,26 @@
 //! carries on while the new heel is still above it, for at most
 //! [`STRIKE_DELAY`] of the double support); its contact is anchored where
 //! it is at that frame and both feet roll until the double support (a given
-//! duration from the motion's heel strike) ends. Two legs
-//! of prescribed angles rarely reach the ground at once, so horizontally the
-//! root follows the cubic Hermite curve from where and how fast the old
-//! foot carried it at the double support's start to where and how fast the
-//! new foot carries it at its end (no jump in position or velocity), and
-//! vertically the smoothest path that asks no leg on the ground to be longer
-//! than its angles make it ([`super::height`]). Each leg on the ground whose
-//! contact point is then off its ground point has its hip (flexion,
-//! ab/adduction) and knee corrected by inverse kinematics (damped
+//! duration from the motion's heel strike) ends. Two legs of prescribed
+//! angles rarely reach the ground at once, so horizontally the root
+//! follows the quintic Hermite curve from where, how fast and how
+//! accelerated the old foot carried it at the double support's start to
+//! where, how fast and how accelerated the new foot carries it at its end
+//! (no jump in position, velocity or acceleration, so none in the ground
+//! reaction the path needs), and vertically the smoothest path that asks
+//! the new leg to be no longer than its angles make it
+//! ([`super::height`]). The new leg is closed on its ground point by
+//! inverse kinematics of its hip (flexion, ab/adduction) and knee (damped
 //! Gauss–Newton steps on the ankle's position, the ankle keeping the foot's
 //! pitch; in single support too, where the height runs below the supporting
-//! foot's). After
-//! toe-off the trailing leg's correction fades out along `1 − (3τ² − 2τ³)`
-//! over [`FADE`]. What the correction cannot reach (the knee at its
-//! straight limit) is recorded as the feet's distance from the ground.
+//! foot's). The trailing leg unloads as the double support goes on (the
+//! smooth transition of Ren, Jones & Howard 2008): it is closed towards its
+//! ground point by the share `1 − (10τ³ − 15τ⁴ + 6τ⁵)` of the way, in full
+//! at the heel strike and not at all by toe-off, and lifts where the root
+//! rises past its reach, so its correction is gone by toe-off and the swing
+//! starts from the motion's own angles. What the supporting leg's
+//! correction cannot reach (the knee at its straight limit) is recorded as
+//! the supporting foot's distance from the ground.
 //!
 //! **Balance.** Where asked, the root's path is then moved sideways, by the
 //! least smooth change, until the ground can carry the motion
@@ -66,9 +74,6 @@ const DOUBLE_WEIGHT: f64 = 0.05;
 /// bear load in the balance's support ([`super::balance`]), m.
 pub const TOUCH: f64 = 0.01;
 
-/// How long the trailing leg's correction takes to fade after toe-off, s.
-pub const FADE: f64 = 0.1;
-
 /// The frames of a planted motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Planted {
@@ -80,10 +85,8 @@ pub struct Planted {
     pub support: Vec<usize>,
     /// Height of the supporting leg's hip joint centre above the ground, m.
     pub support_hip_height: Vec<f64>,
-    /// Per frame, how far the feet on the ground are from their ground
-    /// points, m: 0 in single support (the supporting foot's contact point
-    /// is on the ground by construction); in double support what the legs'
-    /// correction could not close.
+    /// Per frame, how far the supporting foot is from its ground point, m:
+    /// what the leg's correction could not close (the knee straight).
     pub support_lift: Vec<f64>,
     /// Per frame, how deep the swinging foot's lowest sole point is below
     /// the ground, m (0 where it clears it).
@@ -218,7 +221,6 @@ fn place(
         double_support: vec![],
     };
     let mut soles = Vec::with_capacity(kin.len());
-    let mut fading: Option<Fading> = None;
     for (f, k) in kin.iter().enumerate() {
         let root = path.root[f] + Vector3::new(offsets[f].x, offsets[f].y, 0.0);
         let mut q = k.q.clone();
@@ -230,28 +232,20 @@ fn place(
         let foot = path.support[f];
         on_ground[foot] = true;
         let mut closing = vec![(foot, path.demand[f])];
-        if let Some((old, demand)) = path.double[f] {
+        if let Some(Trailing { foot: old, demand, hold }) = path.double[f] {
             on_ground[old] = true;
-            closing.push((old, demand));
+            // the trailing foot is held where its roll puts it in
+            // proportion to the load it still bears: in full at the heel
+            // strike, not at all by toe-off
+            closing.push((old, root + (demand - root) * hold));
         }
         for &(leg, target) in &closing {
             let shift = target - root;
             if shift.norm() > 1e-7 {
                 let miss = sites.close(model, data, &mut q, leg, shift, k.feet[leg].theta);
-                lift = lift.max(miss);
-            }
-        }
-        if let Some((old, _)) = path.double[f] {
-            let correction = sites.legs[old].iter().map(|&i| (i, q[i] - k.q[i])).collect();
-            fading = Some(Fading { leg: old, correction, since: times[f] });
-        } else if let Some(Fading { leg, correction, since: t_off }) = &fading {
-            let tau = ((times[f] - t_off) / FADE).min(1.0);
-            let w = 1.0 - tau * tau * (3.0 - 2.0 * tau);
-            for &(i, d) in correction {
-                q[i] += w * d;
-            }
-            if tau >= 1.0 || foot == *leg {
-                fading = None;
+                if leg == foot {
+                    lift = miss;
+                }
             }
         }
         let swing_low = sites.lowest_after(model, data, &q, &on_ground)?;
@@ -280,14 +274,16 @@ fn missing(what: String) -> MotionError {
 /// load, world x and y (m).
 type Support = Vec<Vector2<f64>>;
 
-/// A trailing leg's correction fading after toe-off.
-struct Fading {
-    /// The leg (0 right, 1 left).
-    leg: usize,
-    /// Its coordinates' corrections at toe-off: (q index, change).
-    correction: Vec<(usize, f64)>,
-    /// The toe-off's time, s.
-    since: f64,
+/// The trailing foot of a double support at one frame.
+#[derive(Clone, Copy, Debug)]
+struct Trailing {
+    /// The foot (0 right, 1 left).
+    foot: usize,
+    /// Where its roll would put the root.
+    demand: Vector3<f64>,
+    /// How firmly it is held there, 1 at the heel strike to 0 at toe-off
+    /// (`1 − (10τ³ − 15τ⁴ + 6τ⁵)` over the double support).
+    hold: f64,
 }
 
 /// One foot at one frame of the motion's own kinematics.
@@ -362,11 +358,13 @@ impl Sites {
                 soles[k].push(f);
                 local.push(fr.placement.trans);
             }
-            // the rocker runs from the heel to the toe: the foot is one
-            // rigid segment, as in the models whose inverse kinematics
-            // give the measured angles (OpenSim's gait models lock the
-            // toes)
-            rockers.push(Rocker::new(&data.placement(feet[k]).rot, local[0], local[3], &local));
+            // the rocker runs from the heel to the metatarsal heads, where
+            // the forefoot rocker pivots while the toes stay on the ground
+            // (the foot is one rigid segment, as in the models whose
+            // inverse kinematics give the measured angles: OpenSim's gait
+            // models lock the toes)
+            let heads = (local[1] + local[2]) * 0.5;
+            rockers.push(Rocker::new(&data.placement(feet[k]).rot, local[0], heads, &local));
             hips[k] = model.body_index(&format!("thigh_{s}")).ok_or_else(|| missing(format!("body thigh_{s}")))?;
             let hip = model.idx_q(joint(&format!("hip_{s}"))?);
             if model.nq_of(joint(&format!("hip_{s}"))?) < 2 {
@@ -524,9 +522,8 @@ struct RootPath {
     root: Vec<Vector3<f64>>,
     /// Where the supporting foot's roll would put the root.
     demand: Vec<Vector3<f64>>,
-    /// In double support: the old foot and where its roll would put the
-    /// root.
-    double: Vec<Option<(usize, Vector3<f64>)>>,
+    /// In double support: the trailing foot.
+    double: Vec<Option<Trailing>>,
     /// The supporting hip's height relative to the root (blended over the
     /// double support).
     hip: Vec<f64>,
@@ -598,7 +595,7 @@ impl RootPath {
             if cut {
                 for f in f0..f1 {
                     path.root[f] = olds[f - f0];
-                    path.double[f] = Some((old.foot, olds[f - f0]));
+                    path.double[f] = Some(Trailing { foot: old.foot, demand: olds[f - f0], hold: 1.0 });
                     path.hip[f] = w.kin[f].hips[old.foot];
                 }
             } else if f1 > f0 {
@@ -627,44 +624,56 @@ impl RootPath {
 
     /// The double support `frames` from foot `old` (its demands `olds`) to
     /// the roll `new` (its demands already in `self.demand`): the root on
-    /// the Hermite curve from where and how fast the old foot carried it to
-    /// where and how fast the new one carries it at the end, the hip's
-    /// height passing from the old leg's to the new one's.
+    /// the quintic Hermite curve from where, how fast and how accelerated
+    /// the old foot carried it to where, how fast and how accelerated the
+    /// new one carries it at the end (so that the ground reaction the path
+    /// needs has no steps), the hip's height passing from the old leg's to
+    /// the new one's.
     fn blend(&mut self, w: &Walk, old: usize, new: Roll, frames: std::ops::Range<usize>, olds: &[Vector3<f64>]) {
         let (f0, f1) = (frames.start, frames.end);
         let last = f1 - 1;
         let foot = new.foot;
+        // the new foot's demands about the last frame (the one after it
+        // extrapolated where the motion or the support ends; a support of
+        // one frame ends where it starts, τ = 1)
+        let before = self.demand[last.saturating_sub(1).max(f0)];
         let after = if f1 < w.kin.len() && w.feet[f1] == foot {
             let mut ahead = new;
             ahead.demand(&w.kin[f1], w.ground)
         } else {
-            self.demand[last] + (self.demand[last] - self.demand[last.saturating_sub(1)])
+            self.demand[last] * 2.0 - before
         };
-        let carried = olds[0];
-        let v0 = if f0 > 0 {
-            (carried - self.root[f0 - 1]) / w.dt
+        let dt2 = w.dt * w.dt;
+        // where the old foot carried the root: the frame before, the first
+        // and the one after (the old roll goes on through the support)
+        let p = |k: usize| olds.get(k).copied().unwrap_or_else(|| olds[olds.len() - 1]);
+        let (v0, a0) = if f0 > 0 {
+            let prev = self.root[f0 - 1];
+            ((p(1) - prev) / (2.0 * w.dt), (p(1) - p(0) * 2.0 + prev) / dt2)
         } else {
-            (olds.get(1).unwrap_or(&carried) - carried) / w.dt
+            ((p(1) - p(0)) / w.dt, (p(2) - p(1) * 2.0 + p(0)) / dt2)
         };
-        let v1 = (after - self.demand[last]) / w.dt;
+        let (v1, a1) = ((after - before) / (2.0 * w.dt), (after - self.demand[last] * 2.0 + before) / dt2);
         let span = (last - f0) as f64 * w.dt;
+        let start = [p(0), v0 * span, a0 * span * span];
+        let end = [self.demand[last], v1 * span, a1 * span * span];
         for f in frames {
             let tau = if span > 0.0 { (f - f0) as f64 * w.dt / span } else { 1.0 };
-            let s = tau * tau * (3.0 - 2.0 * tau);
-            self.root[f] = hermite(carried, v0 * span, self.demand[last], v1 * span, tau);
-            self.double[f] = Some((old, olds[f - f0]));
+            let s = smootherstep(tau);
+            self.root[f] = quintic_hermite(start, end, tau);
+            self.double[f] = Some(Trailing { foot: old, demand: olds[f - f0], hold: 1.0 - s });
             self.hip[f] = w.kin[f].hips[old] * (1.0 - s) + w.kin[f].hips[foot] * s;
         }
     }
 
     /// The root's height ([`super::height`]): the reference is the
-    /// supporting foot's height in single support and the Hermite curve in
-    /// double support; no foot on the ground may need a longer leg.
+    /// supporting foot's height in single support and the quintic Hermite
+    /// curve in double support; the supporting foot may not need a longer leg (the
+    /// trailing one, unloading, lifts where it would).
     fn settle_height(&mut self, dt: f64) -> Result<(), MotionError> {
         let target: Vec<f64> = self.root.iter().map(|r| r.z).collect();
         let weight: Vec<f64> = self.double.iter().map(|d| if d.is_some() { DOUBLE_WEIGHT } else { 1.0 }).collect();
-        let ceiling: Vec<f64> =
-            self.demand.iter().zip(&self.double).map(|(d, o)| o.map_or(d.z, |(_, o)| d.z.min(o.z))).collect();
+        let ceiling: Vec<f64> = self.demand.iter().map(|d| d.z).collect();
         let height = super::height::root_height(&target, &weight, &ceiling, dt)?;
         for (r, z) in self.root.iter_mut().zip(height) {
             r.z = z;
@@ -673,11 +682,24 @@ impl RootPath {
     }
 }
 
-/// The cubic Hermite curve from `p0` (tangent `m0`, per unit τ) to `p1`
-/// (tangent `m1`) at `tau` ∈ [0, 1].
-fn hermite(p0: Vector3<f64>, m0: Vector3<f64>, p1: Vector3<f64>, m1: Vector3<f64>, tau: f64) -> Vector3<f64> {
+/// The quintic Hermite curve at `tau` ∈ [0, 1] from `start` to `end`, each
+/// [position, first derivative, second derivative] per unit τ.
+fn quintic_hermite(start: [Vector3<f64>; 3], end: [Vector3<f64>; 3], tau: f64) -> Vector3<f64> {
     let (t2, t3) = (tau * tau, tau * tau * tau);
-    p0 * (2.0 * t3 - 3.0 * t2 + 1.0) + m0 * (t3 - 2.0 * t2 + tau) + p1 * (-2.0 * t3 + 3.0 * t2) + m1 * (t3 - t2)
+    let (t4, t5) = (t3 * tau, t3 * t2);
+    let h = [
+        1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5,
+        tau - 6.0 * t3 + 8.0 * t4 - 3.0 * t5,
+        0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5,
+    ];
+    let g = [10.0 * t3 - 15.0 * t4 + 6.0 * t5, -4.0 * t3 + 7.0 * t4 - 3.0 * t5, 0.5 * t3 - t4 + 0.5 * t5];
+    (0..3).fold(Vector3::zeros(), |acc, k| acc + start[k] * h[k] + end[k] * g[k])
+}
+
+/// 6τ⁵ − 15τ⁴ + 10τ³: from 0 to 1 over τ ∈ [0, 1] with zero first and
+/// second derivatives at both ends.
+fn smootherstep(tau: f64) -> f64 {
+    tau * tau * tau * (tau * (6.0 * tau - 15.0) + 10.0)
 }
 
 /// A foot rolling on the ground: the ground point its contact touches and

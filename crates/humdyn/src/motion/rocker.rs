@@ -1,18 +1,20 @@
-//! A foot's heel–toe rocker: the smooth convex sole a supporting foot rolls
-//! on ([`super::planted`]), from the heel site to the toe site (the foot is
-//! one rigid segment, as in the OpenSim gait models whose inverse
-//! kinematics give measured angles), given by its radius of curvature as a
-//! function of the foot's pitch θ (toes down positive),
+//! A foot's rocker: the smooth convex sole a supporting foot rolls on
+//! ([`super::planted`]), from the heel site to a front point (the
+//! metatarsal heads, where a walking foot pivots after heel rise while its
+//! toes stay flat; the foot is one rigid segment, as in the OpenSim gait
+//! models whose inverse kinematics give measured angles), given by its
+//! radius of curvature as a function of the foot's pitch θ (toes down
+//! positive),
 //!
 //! ```text
 //! ρ(θ) = r + A exp(−(θ/w)²),   A = L / (w √π)
 //! ```
 //!
-//! with L the heel–toe length, r = [`END_RADIUS`] the rounding of the heel
-//! and of the toe, w = [`FLAT_WIDTH`]. Its contact point for pitch θ is
+//! with L the heel–front length, r = [`END_RADIUS`] the rounding of the
+//! heel and of the front, w = [`FLAT_WIDTH`]. Its contact point for pitch θ is
 //! p(θ) = p(0) + ∫₀^θ ρ(φ) (cos φ, sin φ) dφ (forward, up): the heel for a
 //! foot whose toes point up, the sole's middle when the foot is flat (the
-//! curve sags 2–3 mm there), the toe from heel rise. The
+//! curve sags 2–3 mm there), the front from heel rise. The
 //! contact point moves continuously along the sole and the curve has a
 //! continuous curvature, so a motion rolled on it has continuous velocities
 //! and accelerations.
