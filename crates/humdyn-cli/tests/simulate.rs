@@ -247,10 +247,8 @@ fn a_scenario_with_rigid_feet_and_a_handhold_reports_impacts_and_the_grip_force(
     // palm's grip catches the body, then the feet land (impacts listed in
     // stats.json with their impulses — the grip's among them — and the
     // energy they took)
-    let (out, printed) = run_held_human(
-        "grip",
-        "coordinates = { root_z = 0.95 }\nvelocities = { root_vz = -1.0 }",
-        r#"[environment]
+    let start = "coordinates = { root_z = 0.95 }\nvelocities = { root_vz = -1.0 }";
+    let setup = r#"[environment]
 rigid = { restitution = 0.0, friction = 0.8 }
 [[environment.handhold]]
 site = "palm_r"
@@ -258,8 +256,8 @@ name = "bar"
 [simulation]
 duration = 0.2
 rate = 200.0
-"#,
-    );
+"#;
+    let (out, printed) = run_held_human("grip", start, setup);
     assert!(printed.contains("impacts"), "{printed}");
     let (header, rows) = read_csv(&out.join("timeseries.csv"));
     let gz = header.iter().position(|h| h == "grip_bar_z").expect("grip column");
@@ -272,6 +270,24 @@ rate = 200.0
     let names: Vec<&str> = first["contacts"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
     assert!(names.contains(&"bar"), "the grip takes part of the impulse: {names:?}");
     assert!(stats["max_constraint_drift"].as_f64().unwrap() < 1e-6);
+    // the same run in body coordinates (Gear's BDF, the default
+    // tolerances): the same impacts, the same load
+    let (body, _) =
+        run_held_human("grip_body", start, &format!("{setup}formulation = \"body\"\nintegrator = \"bdf\"\n"));
+    let bstats: Value = serde_json::from_str(&std::fs::read_to_string(body.join("stats.json")).unwrap()).unwrap();
+    let times =
+        |s: &Value| s["impacts"].as_array().unwrap().iter().map(|i| i["t"].as_f64().unwrap()).collect::<Vec<_>>();
+    let (tr, tb) = (times(&stats), times(&bstats));
+    assert_eq!(tr.len(), tb.len(), "{tr:?} vs {tb:?}");
+    assert!(tr.iter().zip(&tb).all(|(a, b)| (a - b).abs() < 2e-5), "{tr:?} vs {tb:?}");
+    let (bheader, brows) = read_csv(&body.join("timeseries.csv"));
+    for c in ["com_z", "grf_foot_l_z"] {
+        let (i, j) = (header.iter().position(|h| h == c).unwrap(), bheader.iter().position(|h| h == c).unwrap());
+        let worst = rows.iter().zip(&brows).fold(0.0f64, |w, (a, b)| w.max((a[i] - b[j]).abs()));
+        let bound = if c == "com_z" { 1e-5 } else { 5.0 };
+        println!("{c}: body and reduced coordinates within {worst:.2e}");
+        assert!(worst < bound, "{c}: body and reduced coordinates differ by {worst}");
+    }
 }
 
 /// The reproducer of the body-coordinate BDF's collapse: on the 55-dof

@@ -28,6 +28,20 @@ fn rk45(duration: f64, tol: f64, rate: f64) -> Settings {
     }
 }
 
+/// Every formulation and integrator a rigid contact runs in: reduced
+/// coordinates with RK45, body coordinates with RK45 (the index-1 form)
+/// and with Gear's BDF (the DAE).
+const RUNS: [(Formulation, IntegratorKind); 3] = [
+    (Formulation::Reduced, IntegratorKind::Rk45),
+    (Formulation::Body, IntegratorKind::Rk45),
+    (Formulation::Body, IntegratorKind::Bdf),
+];
+
+/// [`rk45`] in formulation and integrator `run`.
+fn with(run: (Formulation, IntegratorKind), s: Settings) -> Settings {
+    Settings { formulation: run.0, integrator: run.1, ..s }
+}
+
 fn column(out: &Outcome, name: &str) -> Vec<f64> {
     out.recording.column(name).unwrap_or_else(|| panic!("column {name}"))
 }
@@ -72,7 +86,7 @@ fn check_impact(
 #[test]
 fn a_rigid_ball_rebounds_to_e_squared_of_its_height() {
     let (m, r, h) = (0.45, 0.11, 1.0);
-    for e in [0.0, 0.5, 0.9, 1.0] {
+    for (run, e) in RUNS.iter().flat_map(|&run| [0.0, 0.5, 0.9, 1.0].map(|e| (run, e))) {
         let model = ball_model(m, r, r + h, G);
         let law = RigidLaw { restitution: e, friction: 0.5, capture_velocity: 0.01 };
         let forces = ball_on_ground(&model, r, law, Vector3::z());
@@ -82,7 +96,8 @@ fn a_rigid_ball_rebounds_to_e_squared_of_its_height() {
         // up to just before the second impact (or 0.3 s after the first)
         let t_second = t_fall + 2.0 * e * (2.0 * G * h).sqrt() / G;
         let duration = if e > 0.0 { t_fall + 0.9 * (t_second - t_fall) } else { t_fall + 0.3 };
-        let out = simulate(&model, forces, &rk45(duration, 1e-11, 200.0), &q0, &v0, &mut |_| {}).unwrap();
+        let out = simulate(&model, forces, &with(run, rk45(duration, 1e-11, 200.0)), &q0, &v0, &mut |_| {})
+            .unwrap_or_else(|err| panic!("{run:?} e = {e}: {err}"));
         assert_eq!(out.impacts.len(), 1, "e = {e}: {:?}", out.impacts);
         let imp = &out.impacts[0];
         assert!((imp.t - t_fall).abs() < 1e-9, "e = {e}: impact at {} vs {t_fall}", imp.t);
@@ -96,7 +111,10 @@ fn a_rigid_ball_rebounds_to_e_squared_of_its_height() {
                 worst = worst.max((apex - e * e * h).abs());
             }
         }
-        println!("e = {e}: impact at {:.12} s, apex error {worst:.2e} m, energy lost {:.9} J", imp.t, imp.energy_lost);
+        println!(
+            "{run:?} e = {e}: impact at {:.12} s, apex error {worst:.2e} m, energy lost {:.9} J",
+            imp.t, imp.energy_lost
+        );
         assert!(worst < 1e-9, "e = {e}: apex off by {worst}");
         let expected_loss = (1.0 - e * e) * m * G * h;
         assert!((imp.energy_lost - expected_loss).abs() < 1e-8, "e = {e}: {} vs {expected_loss}", imp.energy_lost);
@@ -120,24 +138,33 @@ fn a_bouncing_ball_is_captured_after_finitely_many_bounces() {
     let model = ball_model(m, r, r + h, G);
     let law = RigidLaw { restitution: 0.5, friction: 0.5, capture_velocity: 0.05 };
     let q0 = [0.0, 0.0, r + h, 1.0, 0.0, 0.0, 0.0];
-    let out = simulate(
-        &model,
-        ball_on_ground(&model, r, law, Vector3::z()),
-        &rk45(2.0, 1e-10, 100.0),
-        &q0,
-        &[0.0; 6],
-        &mut |_| {},
-    )
-    .unwrap();
-    let v1 = (2.0 * G * h).sqrt();
-    // impacts at speed v1 0.5^k while v1 0.5^k · 0.5 ≥ capture: k = 0..=5
-    let expected = (0..).take_while(|&k| v1 * 0.5f64.powi(k) * 0.5 >= 0.05).count() + 1;
-    assert_eq!(out.impacts.len(), expected, "{:?}", out.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
-    let t_rest = (2.0 * h / G).sqrt() * (1.0 + 2.0 * (1..expected).map(|k| 0.5f64.powi(k as i32)).sum::<f64>());
-    let last = out.impacts.last().unwrap().t;
-    assert!((last - t_rest).abs() < 1e-8, "captured at {last} vs {t_rest}");
-    let z = column(&out, "ball_com_z");
-    assert!((z.last().unwrap() - r).abs() < 1e-12);
+    for run in RUNS {
+        let out = simulate(
+            &model,
+            ball_on_ground(&model, r, law, Vector3::z()),
+            &with(run, rk45(2.0, 1e-10, 100.0)),
+            &q0,
+            &[0.0; 6],
+            &mut |_| {},
+        )
+        .unwrap_or_else(|err| panic!("{run:?}: {err}"));
+        let v1 = (2.0 * G * h).sqrt();
+        // impacts at speed v1 0.5^k while v1 0.5^k · 0.5 ≥ capture: k = 0..=5
+        let expected = (0..).take_while(|&k| v1 * 0.5f64.powi(k) * 0.5 >= 0.05).count() + 1;
+        let times: Vec<f64> = out.impacts.iter().map(|i| i.t).collect();
+        assert_eq!(out.impacts.len(), expected, "{run:?}: {times:?}");
+        let t_rest = (2.0 * h / G).sqrt() * (1.0 + 2.0 * (1..expected).map(|k| 0.5f64.powi(k as i32)).sum::<f64>());
+        let last = out.impacts.last().unwrap().t;
+        println!("{run:?}: captured at {last:.12} s (analytic {t_rest:.12})");
+        // six impacts located on Gear's method's dense output (order ≤ 5)
+        // drift more than on RK45's
+        let bound = if run.1 == IntegratorKind::Bdf { 3e-8 } else { 1e-8 };
+        assert!((last - t_rest).abs() < bound, "{run:?}: captured at {last} vs {t_rest}");
+        // (body coordinates: the contact yields c f_n = 4e-12 m/s at rest)
+        let z = column(&out, "ball_com_z");
+        let bound = if run.0 == Formulation::Body { 1e-10 } else { 1e-12 };
+        assert!((z.last().unwrap() - r).abs() < bound, "{run:?}: {}", z.last().unwrap() - r);
+    }
 }
 
 #[test]
@@ -146,19 +173,20 @@ fn an_impact_impulse_equals_the_momentum_it_changes() {
     // at the impact changes linear and angular momentum together
     let (m, r) = (0.45, 0.11);
     let model = ball_model(m, r, 0.3, 0.0);
-    for (mu, e) in [(0.1, 0.6), (0.8, 0.3), (0.5, 1.0), (0.3, 0.0)] {
+    let cases = [(0.1, 0.6), (0.8, 0.3), (0.5, 1.0), (0.3, 0.0)];
+    for (run, (mu, e)) in RUNS.iter().flat_map(|&run| cases.map(|c| (run, c))) {
         let law = RigidLaw { restitution: e, friction: mu, capture_velocity: 0.01 };
         let q0 = [0.0, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0];
         let v0 = [3.0, -5.0, 2.0, 1.5, 0.4, -2.0];
         let out = simulate(
             &model,
             ball_on_ground(&model, r, law, Vector3::z()),
-            &rk45(0.15, 1e-11, 1e3),
+            &with(run, rk45(0.15, 1e-11, 1e3)),
             &q0,
             &v0,
             &mut |_| {},
         )
-        .unwrap();
+        .unwrap_or_else(|err| panic!("{run:?}: {err}"));
         assert_eq!(out.impacts.len(), 1, "{:?}", out.impacts);
         let imp = &out.impacts[0];
         let t = column(&out, "time");
@@ -169,10 +197,10 @@ fn an_impact_impulse_equals_the_momentum_it_changes() {
         let c = c0 + p0 / m * (imp.t - t[i - 1]);
         let err = check_impact(&model, imp, (&qb, &vb), (&qa, &va), c);
         println!(
-            "μ = {mu}, e = {e}: impulse ({:.6}, {:.6}, {:.6}) N·s, energy lost {:.6} J, error {err:.2e}",
+            "{run:?} μ = {mu}, e = {e}: impulse ({:.6}, {:.6}, {:.6}) N·s, energy lost {:.6} J, error {err:.2e}",
             imp.impulse.x, imp.impulse.y, imp.impulse.z, imp.energy_lost
         );
-        assert!(err < 1e-9, "μ = {mu}, e = {e}: {err}");
+        assert!(err < 1e-9, "{run:?} μ = {mu}, e = {e}: {err}");
     }
 }
 
@@ -183,33 +211,36 @@ fn a_rigid_block_slides_at_mu_g_and_stops_where_the_analytic_solution_says() {
     let (m, mu, v0) = (10.0, 0.5, 2.0);
     let half = Vector3::new(0.2, 0.1, 0.05);
     let law = RigidLaw { restitution: 0.0, friction: mu, capture_velocity: 0.01 };
-    let (model, forces) = block_on_ground(m, half, Vector3::new(0.0, 0.0, -G), law);
-    let q0 = [0.0, 0.0, half.z, 1.0, 0.0, 0.0, 0.0];
-    let v0s = [0.0, 0.0, 0.0, v0, 0.0, 0.0];
-    let out = simulate(&model, forces, &rk45(1.0, 1e-10, 1000.0), &q0, &v0s, &mut |_| {}).unwrap();
-    let (t_stop, d_stop) = (v0 / (mu * G), v0 * v0 / (2.0 * mu * G));
-    let t = column(&out, "time");
-    let x = column(&out, "block_com_x");
-    let z = column(&out, "block_com_z");
-    let vx = column(&out, &format!("{}_speed", model.v_names()[3]));
-    // deceleration while sliding, from samples well before the stop
-    for i in 1..t.len() {
-        if t[i] < t_stop - 0.01 {
-            let expected = v0 * t[i] - 0.5 * mu * G * t[i] * t[i];
-            assert!((x[i] - expected).abs() < 1e-8, "t = {}: x = {} vs {expected}", t[i], x[i]);
+    for run in RUNS {
+        let (model, forces) = block_on_ground(m, half, Vector3::new(0.0, 0.0, -G), law);
+        let q0 = [0.0, 0.0, half.z, 1.0, 0.0, 0.0, 0.0];
+        let v0s = [0.0, 0.0, 0.0, v0, 0.0, 0.0];
+        let out = simulate(&model, forces, &with(run, rk45(1.0, 1e-10, 1000.0)), &q0, &v0s, &mut |_| {})
+            .unwrap_or_else(|err| panic!("{run:?}: {err}"));
+        let (t_stop, d_stop) = (v0 / (mu * G), v0 * v0 / (2.0 * mu * G));
+        let t = column(&out, "time");
+        let x = column(&out, "block_com_x");
+        let z = column(&out, "block_com_z");
+        let vx = column(&out, &format!("{}_speed", model.v_names()[3]));
+        // deceleration while sliding, from samples well before the stop
+        for i in 1..t.len() {
+            if t[i] < t_stop - 0.01 {
+                let expected = v0 * t[i] - 0.5 * mu * G * t[i] * t[i];
+                assert!((x[i] - expected).abs() < 1e-8, "{run:?} t = {}: x = {} vs {expected}", t[i], x[i]);
+            }
         }
+        let stops: Vec<f64> = out.contact_events.iter().filter(|e| e.to.name() == "stick").map(|e| e.t).collect();
+        println!(
+            "{run:?}: stick events at {stops:?} (analytic stop {t_stop:.9} s); rest at x = {:.9} (analytic {d_stop:.9})",
+            x.last().unwrap()
+        );
+        assert!(stops.iter().any(|s| (s - t_stop).abs() < 1e-6), "{run:?}: {stops:?}");
+        assert!((x.last().unwrap() - d_stop).abs() < 1e-7, "{run:?}: {} vs {d_stop}", x.last().unwrap());
+        assert!(vx.last().unwrap().abs() < 1e-9, "{run:?}");
+        assert!(z.iter().all(|z| (z - half.z).abs() < 1e-9), "{run:?}: the block leaves the ground");
+        let grf = column(&out, "grf_block_z");
+        assert!(grf.iter().all(|f| (f - m * G).abs() < 1e-6 * m * G), "{run:?}: normal force");
     }
-    let stops: Vec<f64> = out.contact_events.iter().filter(|e| e.to.name() == "stick").map(|e| e.t).collect();
-    println!(
-        "stick events at {stops:?} (analytic stop {t_stop:.9} s); rest at x = {:.9} (analytic {d_stop:.9})",
-        x.last().unwrap()
-    );
-    assert!(stops.iter().any(|s| (s - t_stop).abs() < 1e-6), "{stops:?}");
-    assert!((x.last().unwrap() - d_stop).abs() < 1e-7, "{} vs {d_stop}", x.last().unwrap());
-    assert!(vx.last().unwrap().abs() < 1e-9);
-    assert!(z.iter().all(|z| (z - half.z).abs() < 1e-9), "the block leaves the ground");
-    let grf = column(&out, "grf_block_z");
-    assert!(grf.iter().all(|f| (f - m * G).abs() < 1e-6 * m * G), "normal force");
 }
 
 #[test]
@@ -219,26 +250,58 @@ fn a_rigid_block_on_an_incline_below_the_friction_angle_does_not_creep() {
     let half = Vector3::new(0.2, 0.1, 0.05);
     let gravity = Vector3::new(G * theta.sin(), 0.0, -G * theta.cos());
     let law = RigidLaw { restitution: 0.0, friction: mu, capture_velocity: 0.01 };
-    let (model, forces) = block_on_ground(m, half, gravity, law);
-    let q0 = [0.0, 0.0, half.z, 1.0, 0.0, 0.0, 0.0];
-    let out = simulate(&model, forces, &rk45(10.0, 1e-10, 10.0), &q0, &[0.0; 6], &mut |_| {}).unwrap();
-    let x = column(&out, "block_com_x");
-    let drift = x.iter().fold(0.0f64, |d, x| d.max(x.abs()));
-    println!("incline at 0.8 of the friction angle: largest displacement {drift:.2e} m over 10 s");
-    assert!(drift < 1e-10, "{drift}");
-    assert!(out.contact_events.is_empty(), "{:?}", out.contact_events);
-    let grf = column(&out, "grf_block_x");
-    assert!(grf.iter().all(|f| (f + m * G * theta.sin()).abs() < 1e-6 * m * G), "friction holds the load");
+    for run in RUNS {
+        let (model, forces) = block_on_ground(m, half, gravity, law);
+        let q0 = [0.0, 0.0, half.z, 1.0, 0.0, 0.0, 0.0];
+        let out = simulate(&model, forces, &with(run, rk45(10.0, 1e-10, 10.0)), &q0, &[0.0; 6], &mut |_| {})
+            .unwrap_or_else(|err| panic!("{run:?}: {err}"));
+        let x = column(&out, "block_com_x");
+        let drift = x.iter().fold(0.0f64, |d, x| d.max(x.abs()));
+        println!("{run:?}: incline at 0.8 of the friction angle: largest displacement {drift:.2e} m over 10 s");
+        // body coordinates hold a closed contact's velocity, not its
+        // anchor: what creeps is the integration's error, 1e-10 m/s
+        let bound = if run.0 == Formulation::Body { 1e-9 } else { 1e-10 };
+        assert!(drift < bound, "{run:?}: {drift}");
+        assert!(out.contact_events.is_empty(), "{run:?}: {:?}", out.contact_events);
+        let grf = column(&out, "grf_block_x");
+        assert!(grf.iter().all(|f| (f + m * G * theta.sin()).abs() < 1e-6 * m * G), "{run:?}: friction holds the load");
+    }
 }
 
 #[test]
-fn the_body_formulation_refuses_rigid_contacts() {
-    let model = ball_model(1.0, 0.1, 0.5, G);
-    let forces = ball_on_ground(&model, 0.1, RigidLaw::default(), Vector3::z());
+fn the_body_formulation_refuses_rigid_contacts_it_cannot_express() {
+    // a ball touching a plate that moves with it: a rigid contact with a
+    // plane that is not fixed in the world
+    use humdyn::contact::{Contact, ContactShape, SurfaceShape, add_ball};
+    let mut spec = humdyn::model::ModelSpec::new("ball and plate");
+    spec.gravity = Vector3::new(0.0, 0.0, -G);
+    add_ball(&mut spec, "ball", 1.0, 0.1, Vector3::new(0.0, 0.0, 0.5));
+    add_ball(&mut spec, "plate", 1.0, 0.1, Vector3::zeros());
+    spec.poses.clear();
+    let model = humdyn::model::ModelBuilder::from_spec(spec).build().unwrap();
     let settings = Settings { formulation: Formulation::Body, ..rk45(0.1, 1e-8, 100.0) };
-    let q0 = [0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0];
-    match simulate(&model, forces, &settings, &q0, &[0.0; 6], &mut |_| {}) {
-        Err(SimError::Environment(m)) => assert!(m.contains("reduced"), "{m}"),
+    let q0 = [0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+    let mut env = Environment::new();
+    let plate = env.add_surface("plate", 2, Transform::identity(), SurfaceShape::Plane);
+    env.add_contact(Contact {
+        name: "ball".into(),
+        body: 1,
+        placement: Transform::identity(),
+        shape: ContactShape::Sphere { radius: 0.1 },
+        surface: plate,
+        law: RigidLaw::default().into(),
+        group: None,
+    });
+    let mut forces = JointForces::new(&model);
+    forces.contacts = Some(Contacts::new(&model, env).unwrap());
+    match simulate(&model, forces, &settings, &q0, &[0.0; 12], &mut |_| {}) {
+        Err(err @ SimError::Body(_)) => {
+            let m = err.to_string();
+            assert!(
+                m.contains("`ball`") && m.contains("`plate`") && m.contains("moves") && m.contains("reduced"),
+                "{m}"
+            );
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -439,7 +502,8 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
     // one after another, without gravity; each foot contact rigid and
     // plastic (or bouncy): every impact's impulses against the change of
     // the whole body's linear and angular momentum from its state before
-    // and after
+    // and after, in reduced and in body coordinates (Gear's BDF), the two
+    // runs' impacts and ground reactions against each other
     use humdyn::human::{HumanOptions, Sex, human};
     use humdyn::sim::Actuation;
     use nalgebra::UnitQuaternion;
@@ -451,7 +515,8 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
     q0[3..7].copy_from_slice(&[r.w, r.i, r.j, r.k]);
     q0[2] += 0.1;
     let mut worst: f64 = 0.0;
-    for e in [0.0, 0.4] {
+    let mut runs: Vec<Outcome> = vec![];
+    for (formulation, e) in [Formulation::Reduced, Formulation::Body].iter().flat_map(|&f| [(f, 0.0), (f, 0.4)]) {
         let mut spec = model.spec().clone();
         spec.gravity = Vector3::zeros();
         let model = humdyn::model::ModelBuilder::from_spec(spec).build().unwrap();
@@ -465,8 +530,9 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
         let mut v0 = vec![0.0; model.nv()];
         let down = r.inverse() * Vector3::new(0.3, 0.0, -1.5);
         v0[3..6].copy_from_slice(down.as_slice());
-        let settings = Settings { integrator: IntegratorKind::Bdf, ..rk45(0.4, 1e-8, 100.0) };
-        let out = simulate(&model, forces, &settings, &q0, &v0, &mut |_| {}).unwrap();
+        let settings = Settings { formulation, integrator: IntegratorKind::Bdf, ..rk45(0.4, 1e-8, 100.0) };
+        let out = simulate(&model, forces, &settings, &q0, &v0, &mut |_| {})
+            .unwrap_or_else(|err| panic!("{formulation:?} e = {e}: {err}"));
         assert!(out.impacts.len() >= 2, "e = {e}: {} impacts", out.impacts.len());
         for imp in &out.impacts {
             let (p0, l0, c) = momentum(&model, &imp.q, &imp.v_before);
@@ -482,7 +548,7 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
             assert!(t1 <= t0 * (1.0 + 1e-12), "e = {e}: energy gained at {}: {t0} -> {t1}", imp.t);
             worst = worst.max(e_lin).max(e_ang).max(e_energy);
             println!(
-                "e = {e}: impact at {:.5} s on {} contacts, impulse {:.3} N·s, energy lost {:.3} J ({:.1} %), errors {e_lin:.1e} / {e_ang:.1e} / {e_energy:.1e}{}",
+                "{formulation:?} e = {e}: impact at {:.5} s on {} contacts, impulse {:.3} N·s, energy lost {:.3} J ({:.1} %), errors {e_lin:.1e} / {e_ang:.1e} / {e_energy:.1e}{}",
                 imp.t,
                 imp.contacts.len(),
                 imp.impulse.norm(),
@@ -491,8 +557,45 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
                 if imp.blended { " (blended)" } else { "" }
             );
         }
+        runs.push(out);
     }
     assert!(worst < 1e-9, "{worst}");
+    // the formulations take the same impacts (a contact that closes again
+    // as another lifts may take an impulse of some 1e-7 N·s, which is no
+    // impact),
+    // change the contacts' statuses at the same times and carry the same
+    // load
+    for (k, e) in [0.0, 0.4].iter().enumerate() {
+        let (red, body) = (&runs[k], &runs[k + 2]);
+        let real = |o: &Outcome| o.impacts.iter().filter(|i| i.impulse.norm() > 1e-6).cloned().collect::<Vec<_>>();
+        let (ri, bi) = (real(red), real(body));
+        let times = |v: &[Impact]| v.iter().map(|i| i.t).collect::<Vec<_>>();
+        assert_eq!(ri.len(), bi.len(), "e = {e}: {:?} vs {:?}", times(&ri), times(&bi));
+        let dt = ri.iter().zip(&bi).fold(0.0f64, |d, (a, b)| d.max((a.t - b.t).abs()));
+        let dp = ri.iter().zip(&bi).fold(0.0f64, |d, (a, b)| d.max((a.impulse - b.impulse).norm() / a.impulse.norm()));
+        let changes = |o: &Outcome| {
+            o.contact_events
+                .iter()
+                .filter(|c| c.from.name() != c.to.name())
+                .map(|c| (c.t, c.to.name()))
+                .collect::<Vec<_>>()
+        };
+        let (rc, bc) = (changes(red), changes(body));
+        assert_eq!(
+            rc.iter().map(|c| c.1).collect::<Vec<_>>(),
+            bc.iter().map(|c| c.1).collect::<Vec<_>>(),
+            "e = {e}: the contact sequences differ"
+        );
+        let dtc = rc.iter().zip(&bc).fold(0.0f64, |d, (a, b)| d.max((a.0 - b.0).abs()));
+        let (za, zb) = (column(red, "com_z"), column(body, "com_z"));
+        let dz = za.iter().zip(&zb).fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
+        println!(
+            "e = {e}: body against reduced coordinates: {} impacts within {dt:.1e} s, impulses {dp:.1e} relative; {} status changes within {dtc:.1e} s; mass centre {dz:.1e} m",
+            ri.len(),
+            rc.len()
+        );
+        assert!(dt < 1e-6 && dp < 1e-4 && dtc < 1e-5 && dz < 1e-5, "e = {e}: {dt} s, {dp}, {dtc} s, {dz} m");
+    }
 }
 
 #[test]
@@ -550,6 +653,5 @@ axis = [0.0, 0.0, 0.0]
     check(&hanging.replace("grip = \"revolute\"", "grip = \"hinge\""), "environment.handhold[1].grip", 10);
     check(&text.replace("restitution = 0.0", "restitution = 2.0"), "environment.rigid.restitution", 10);
     check(&text.replace("[environment]", "[environment]\nsegments = true"), "environment.segments", 10);
-    check(&text.replace("integrator = \"bdf\"", "formulation = \"body\""), "simulation.formulation", 13);
     let _ = std::fs::remove_dir_all(&dir);
 }

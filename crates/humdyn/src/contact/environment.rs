@@ -302,12 +302,6 @@ impl Environment {
         self.constraint_rows() > 0
     }
 
-    /// Whether any contact is rigid (reduced coordinates only; handholds
-    /// are simulated in both formulations).
-    pub fn has_rigid_contacts(&self) -> bool {
-        self.contacts.iter().any(|c| c.law.rigid().is_some())
-    }
-
     /// The most constraint rows the closed chains can have at once: three
     /// per rigid contact (normal and tangents), five per handhold.
     pub fn constraint_rows(&self) -> usize {

@@ -138,6 +138,15 @@ impl Contacts {
         self.holds[h] = reaction;
     }
 
+    /// Sets the force rigid contact `k` puts on its body (world, N; the
+    /// body formulation's contact rows solve it), its constraint holding
+    /// (no excess). Its touch and velocity are those of the last
+    /// [`Self::evaluate`].
+    pub(crate) fn set_rigid_reaction(&mut self, k: usize, force: Vector3<f64>) {
+        self.reactions[k].force = force;
+        self.excess[k] = [0.0; 2];
+    }
+
     /// Builds the constraint rows of `set` at `(q, v)`: kinematics with the
     /// accelerations at `a = 0`, every contact's touch, then the rows.
     pub(crate) fn build_rows(&mut self, model: &Model, q: &[f64], v: &[f64], set: RowSet) {
@@ -217,19 +226,20 @@ impl Contacts {
     /// fixed surfaces and anchors take): each contact's force at its touch
     /// point on its body and the opposite on its surface's body, each
     /// handhold's force at its grip point and its moment on the holding
-    /// body (with `holds`; the body formulation's grips are constraint
-    /// rows, not applied forces). Compliant forces are current after
+    /// body. With `constrained` false only the compliant contacts' (the
+    /// body formulation's rigid contacts and grips are constraint rows, not
+    /// applied forces). Compliant forces are current after
     /// [`Self::evaluate`], rigid ones and the handholds' after the
     /// constrained dynamics solved them.
-    pub fn wrenches_on_bodies(&self, out: &mut [Force<f64>], holds: bool) {
+    pub fn wrenches_on_bodies(&self, out: &mut [Force<f64>], constrained: bool) {
         out.iter_mut().for_each(|f| *f = Force::zero());
         for (c, r) in self.env.contacts.iter().zip(&self.reactions) {
-            if r.force == Vector3::zeros() {
+            if r.force == Vector3::zeros() || (!constrained && c.law.rigid().is_some()) {
                 continue;
             }
             apply_pair(out, c.body, self.env.surfaces[c.surface].body, &r.touch.point, &r.force);
         }
-        for (h, r) in self.env.handholds.iter().zip(&self.holds).filter(|_| holds) {
+        for (h, r) in self.env.handholds.iter().zip(&self.holds).filter(|_| constrained) {
             let grip = self.data.placement[h.body].act_point(&h.point);
             out[h.body] += Force::at_point(&grip, &r.force, &r.moment);
         }

@@ -15,9 +15,7 @@ use crate::io::load::load_model;
 use crate::io::torques::read_torques;
 use crate::model::{JointType, Model, QUATERNION_TOLERANCE, check_finite};
 use crate::motion::{GaitParameters, GaitPattern, KeyFrameMotion, KeyFrames, PELVIS_ANGLES, PrescribedMotion, Source};
-use crate::sim::{
-    Actuation, Formulation, JointForces, Reference, Residuals, Settings, SimError, Tracking, TrackingLaw,
-};
+use crate::sim::{Actuation, JointForces, Reference, Residuals, Settings, SimError, Tracking, TrackingLaw};
 use rand::SeedableRng;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -59,15 +57,7 @@ impl Scenario {
         let settings = settings(&spec.simulation)?;
         let mut forces = joint_forces(&model, spec, base, &q0)?;
         if let Some(e) = &spec.environment {
-            let contacts = environment(&model, e, &q0)?;
-            if contacts.environment().has_rigid_contacts() && settings.formulation == Formulation::Body {
-                return Err(bad(
-                    "simulation.formulation",
-                    "rigid contacts are simulated in reduced coordinates: set formulation = \"reduced\"",
-                )
-                .into());
-            }
-            forces.contacts = Some(contacts);
+            forces.contacts = Some(environment(&model, e, &q0)?);
         }
         check_output(&spec.output)?;
         let motion = spec.motion.as_ref().map(|m| prescribed(&model, m)).transpose()?;

@@ -71,6 +71,16 @@ pub enum BodyError {
         /// What it lacks.
         problem: String,
     },
+    /// A rigid contact the body-coordinate rows cannot express.
+    #[error(
+        "rigid contact `{contact}` is {problem}: in body coordinates a rigid contact is a point or sphere on a plane fixed in the world; use the reduced formulation or give it the compliant law"
+    )]
+    Contact {
+        /// The contact's name.
+        contact: String,
+        /// What it is.
+        problem: String,
+    },
     /// A joint the body-coordinate constraints cannot express.
     #[error(
         "joint `{joint}` is a {kind} joint, which the body-coordinate formulation cannot express (its placement is a function of its coordinates): use the reduced formulation"

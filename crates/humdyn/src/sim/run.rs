@@ -105,11 +105,6 @@ pub fn simulate_with_stop(
             let mut int = SemiImplicitEuler::new(settings.step);
             drive(&mut sys, &mut int, settings, &q, v0, progress, stop)
         }
-        (Formulation::Body, _) if forces.contacts.as_ref().is_some_and(|c| c.environment().has_rigid_contacts()) => {
-            Err(SimError::Environment(
-                "rigid contacts are simulated in reduced coordinates: set formulation = \"reduced\" (or give the contacts the compliant law)".into(),
-            ))
-        }
         (Formulation::Body, kind) => {
             let body = BodyCoordinates::new(model, forces)?;
             match kind {

@@ -22,31 +22,81 @@
 //! | fixed | 6 | point, three dots |
 //! | handhold, spherical grip | 3 | point (the world's anchor, the grip point) |
 //! | handhold, revolute grip | 5 | point, two dots (the body's bar axis perpendicular to two world directions) |
+//! | rigid contact with a world-fixed plane | 3 | ground: the gap along the normal, the two tangential velocities |
+//!
+//! A rigid contact's rows (**ground**) are those of its shape (a point, or
+//! a sphere of radius `ρ`, centre `c`) against a plane fixed in the world
+//! (normal `n`, tangents `t₁`, `t₂`): the gap `n · c − (n · o + ρ)` (`o` on
+//! the plane), and `d · v(p)` for `d = n, t₁, t₂`, the velocity of the
+//! body's material point at the touch `p = c − ρ n`,
+//! `v(p) = ċ − ρ (R ω) × n`; its rate is `d · (c̈ − ρ (R ω̇) × n)` (the
+//! touch moves with `ċ` on a fixed plane), so `γ` is the centre's. The
+//! tangential rows have no position form (a rolling sphere's touch is a
+//! new material point at every instant): they constrain velocities only.
+//! Which rows act follows the contact's status (`super::ground`).
 //!
 //! For every row the Jacobian with respect to `ν = (ṙ, ω)` of the two
 //! bodies (`Φ̇ = G ν`, 6 columns each) and the velocity-product term
 //! `γ = Ġ ν` of `Φ̈ = G ν̇ + γ` come in closed form:
 //! `ṗ = ṙ − R [a]× ω` and `p̈ = r̈ − R [a]× ω̇ + R (ω × (ω × a))`.
 
-use crate::contact::{Grip, Handhold};
+use crate::contact::{ContactShape, Environment, Grip, Handhold, SurfaceShape};
 use crate::model::{JointType, Model};
+use crate::sim::error::BodyError;
 use nalgebra::{Matrix3, Vector3};
 
 /// One constraint primitive.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Primitive {
-    Point { parent_arm: Vector3<f64>, child_arm: Vector3<f64> },
-    Dot { u: Vector3<f64>, v: Vector3<f64>, c: f64 },
-    Along { e: Vector3<f64>, parent_arm: Vector3<f64>, child_arm: Vector3<f64> },
+    Point {
+        parent_arm: Vector3<f64>,
+        child_arm: Vector3<f64>,
+    },
+    Dot {
+        u: Vector3<f64>,
+        v: Vector3<f64>,
+        c: f64,
+    },
+    Along {
+        e: Vector3<f64>,
+        parent_arm: Vector3<f64>,
+        child_arm: Vector3<f64>,
+    },
+    /// A rigid contact's shape centre (`arm` from the body's mass centre,
+    /// body frame; a sphere of `radius`) against a world-fixed plane: rows
+    /// along `dirs` (the normal, then two tangents; world), the normal's
+    /// gap measured from `level` (`n · o + ρ`, m).
+    Ground {
+        arm: Vector3<f64>,
+        radius: f64,
+        dirs: [Vector3<f64>; 3],
+        level: f64,
+    },
 }
 
 impl Primitive {
-    fn rows(&self) -> usize {
+    pub(crate) fn rows(&self) -> usize {
         match self {
-            Primitive::Point { .. } => 3,
+            Primitive::Point { .. } | Primitive::Ground { .. } => 3,
             _ => 1,
         }
     }
+}
+
+/// A rigid contact of a body's point or sphere with a plane fixed in the
+/// world, as [`build`] takes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct GroundContact {
+    /// The model body the shape is on.
+    pub(crate) body: usize,
+    /// The shape's centre in the body frame, m.
+    pub(crate) centre: Vector3<f64>,
+    /// The sphere's radius (0 for a point), m.
+    pub(crate) radius: f64,
+    /// The plane's outward normal and two tangents (world, unit).
+    pub(crate) dirs: [Vector3<f64>; 3],
+    /// A point of the plane (world), m.
+    pub(crate) origin: Vector3<f64>,
 }
 
 /// The constraints of one joint.
@@ -87,7 +137,7 @@ impl Pose {
 
     /// World position, velocity and velocity-product acceleration of the
     /// point with arm `a`, and the point velocity's ω-Jacobian `−R [a]×`.
-    fn point(&self, a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+    pub(crate) fn point(&self, a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
         let ra = self.rot * a;
         let w_a = self.omega.cross(a);
         (self.r + ra, self.rd + self.rot * w_a, self.rot * self.omega.cross(&w_a), -(self.rot * a.cross_matrix()))
@@ -111,8 +161,9 @@ fn perpendiculars(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 /// `b` is model body `b + 1`), then of every handhold of `holds` (a joint
 /// to the world at the grip: its point, and for a revolute grip the
 /// holding body's bar axis kept on the world's, as a revolute joint's
-/// rows); returns them and the total row count.
-pub(crate) fn build(model: &Model, holds: &[Handhold]) -> (Vec<JointConstraint>, usize) {
+/// rows), then of every rigid contact of `grounds` (three ground rows);
+/// returns them and the total row count.
+pub(crate) fn build(model: &Model, holds: &[Handhold], grounds: &[GroundContact]) -> (Vec<JointConstraint>, usize) {
     let mut out = vec![];
     let mut row = 0;
     for i in 1..model.nbodies() {
@@ -178,6 +229,17 @@ pub(crate) fn build(model: &Model, holds: &[Handhold]) -> (Vec<JointConstraint>,
         out.push(JointConstraint { parent: None, child: h.body - 1, row, primitives });
         row += n;
     }
+    for c in grounds {
+        let arm = c.centre - model.inertias()[c.body].com();
+        let level = c.dirs[0].dot(&c.origin) + c.radius;
+        out.push(JointConstraint {
+            parent: None,
+            child: c.body - 1,
+            row,
+            primitives: vec![Primitive::Ground { arm, radius: c.radius, dirs: c.dirs, level }],
+        });
+        row += 3;
+    }
     (out, row)
 }
 
@@ -230,6 +292,22 @@ pub(crate) fn evaluate(joints: &[JointConstraint], poses: &[Pose], phi: &mut [f6
                     g[row] = r;
                     row += 1;
                 }
+                Primitive::Ground { arm, radius, dirs, level } => {
+                    let (xc, _, ac, jc) = pc.point(arm);
+                    for (k, d) in dirs.iter().enumerate() {
+                        phi[row + k] = if k == 0 { d.dot(&xc) - level } else { 0.0 };
+                        gamma[row + k] = d.dot(&ac);
+                        // −ρ d · ((R ω) × n) = ρ (Rᵀ (d × n)) · ω
+                        let jd = jc.tr_mul(d) + pc.rot.tr_mul(&d.cross(&dirs[0])) * *radius;
+                        let mut r: Row = [[0.0; 6]; 2];
+                        for c in 0..3 {
+                            r[1][c] = d[c];
+                            r[1][3 + c] = jd[c];
+                        }
+                        g[row + k] = r;
+                    }
+                    row += 3;
+                }
                 Primitive::Along { e, parent_arm, child_arm } => {
                     let (xp, vp, ap, jp) = pp.point(parent_arm);
                     let (xc, vc, ac, jc) = pc.point(child_arm);
@@ -256,4 +334,75 @@ pub(crate) fn evaluate(joints: &[JointConstraint], poses: &[Pose], phi: &mut [f6
             }
         }
     }
+}
+
+/// What a constraint row asks, by the status of its contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum RowMode {
+    /// A joint's or handhold's row: `Φ = 0` and `G ν = 0`.
+    Holonomic,
+    /// A closed contact's normal, or a sticking one's tangent:
+    /// `G ν − c λ = 0` (no position form), `μ = 0`.
+    Velocity,
+    /// An open contact's row: no force (`λ = μ = 0`).
+    Off,
+    /// A slipping contact's tangent: `λ = c λ_normal` (friction), `μ = 0`.
+    Friction {
+        /// The contact's normal row.
+        normal: usize,
+        /// `−μ_f (s · t)`.
+        c: f64,
+    },
+}
+
+/// A rigid contact's rows in the DAE.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Ground {
+    /// The contact's index in the environment.
+    pub(crate) contact: usize,
+    /// Its first row (the normal; the tangents follow).
+    pub(crate) row: usize,
+    /// The rows' world directions: the normal, the two tangents.
+    pub(crate) dirs: [Vector3<f64>; 3],
+    /// The shape's centre from the body's mass centre (body frame), m.
+    pub(crate) arm: Vector3<f64>,
+    /// The sphere's radius (0 for a point), m.
+    pub(crate) radius: f64,
+}
+
+/// The rigid contacts of `env` as ground rows, in contact order with
+/// their contact indices; refuses one the rows cannot express.
+pub(crate) fn ground_contacts(model: &Model, env: &Environment) -> Result<Vec<(usize, GroundContact)>, BodyError> {
+    let mut out = vec![];
+    for (k, c) in env.contacts.iter().enumerate().filter(|(_, c)| c.law.rigid().is_some()) {
+        let s = &env.surfaces[c.surface];
+        let refuse = |problem: String| BodyError::Contact { contact: c.name.clone(), problem };
+        let radius = match c.shape {
+            ContactShape::Point => 0.0,
+            ContactShape::Sphere { radius } => radius,
+            ContactShape::Ellipsoid { .. } => return Err(refuse("an ellipsoid".into())),
+        };
+        if s.body != 0 {
+            return Err(refuse(format!(
+                "on surface `{}`, which moves with body `{}`",
+                s.name,
+                model.body_names()[s.body]
+            )));
+        }
+        if !matches!(s.shape, SurfaceShape::Plane) {
+            return Err(refuse(format!("on surface `{}`, which is not a plane", s.name)));
+        }
+        let rot = s.placement.rot;
+        out.push((
+            k,
+            GroundContact {
+                body: c.body,
+                centre: c.placement.trans,
+                radius,
+                dirs: [rot.column(2).into_owned(), rot.column(0).into_owned(), rot.column(1).into_owned()],
+                origin: s.placement.trans,
+            },
+        ));
+    }
+    Ok(out)
 }

@@ -5,13 +5,14 @@
 //! the projection onto the constraints, and the re-parameterisation
 //! events.
 
-use super::constraints::{self, JointConstraint, Pose, Row};
+use super::constraints::{self, Ground, JointConstraint, Pose, Row, RowMode, ground_contacts};
 use super::orientation::{EulerRates, REFUSE_BELOW, SWITCH_BELOW, best_sequence, conditioning, euler_rates};
 use crate::Data;
 use crate::algorithms::forward_kinematics_vel;
 use crate::integrate::SystemError;
 use crate::integrate::lu::DenseLu;
 use crate::model::{JointType, Model};
+use crate::sim::constrained::REGULARISATION;
 use crate::sim::error::BodyError;
 use crate::sim::events::Handled;
 use crate::sim::forces::JointForces;
@@ -32,8 +33,12 @@ pub struct BodyCoordinates<'m> {
     pub(super) inertia_inv: Vec<Matrix3<f64>>,
     pub(super) com: Vec<Vector3<f64>>,
     /// The constraints: every joint's (one per body slot, in body order),
-    /// then every handhold's.
+    /// then every handhold's, then every rigid contact's.
     pub(super) joints: Vec<JointConstraint>,
+    /// The rigid contacts' rows.
+    pub(super) grounds: Vec<Ground>,
+    /// What each row asks (by its contact's status, `super::ground`).
+    pub(super) modes: Vec<RowMode>,
     /// The handholds' names, in [`Self::joints`]' order after the joints.
     pub(super) hold_names: Vec<String>,
     pub(super) nrows: usize,
@@ -96,17 +101,30 @@ impl<'m> BodyCoordinates<'m> {
             inertia_inv.push(jinv);
             com.push(c);
         }
-        // the handholds are rows of the same DAE: joints to the world
-        let holds = forces.contacts.as_ref().map_or(vec![], |c| c.environment().handholds.clone());
+        // the handholds and rigid contacts are rows of the same DAE: joints
+        // to the world
+        let (holds, rigid) = match forces.contacts.as_ref() {
+            Some(c) => (c.environment().handholds.clone(), ground_contacts(model, c.environment())?),
+            None => (vec![], vec![]),
+        };
         let hold_names = holds.iter().map(|h| h.name.clone()).collect();
-        let (joints, nrows) = constraints::build(model, &holds);
+        let contacts: Vec<_> = rigid.iter().map(|(_, g)| *g).collect();
+        let (joints, nrows) = constraints::build(model, &holds, &contacts);
+        let first = nrows - 3 * rigid.len();
+        let grounds = rigid
+            .iter()
+            .enumerate()
+            .map(|(i, (k, g))| Ground {
+                contact: *k,
+                row: first + 3 * i,
+                dirs: g.dirs,
+                arm: g.centre - model.inertias()[g.body].com(),
+                radius: g.radius,
+            })
+            .collect();
         let mut body_rows = vec![vec![]; n];
         for j in &joints {
-            let rows: usize = j
-                .primitives
-                .iter()
-                .map(|p| if matches!(p, constraints::Primitive::Point { .. }) { 3 } else { 1 })
-                .sum();
+            let rows: usize = j.primitives.iter().map(constraints::Primitive::rows).sum();
             for r in j.row..j.row + rows {
                 if let Some(p) = j.parent {
                     body_rows[p].push((r, 0));
@@ -123,6 +141,8 @@ impl<'m> BodyCoordinates<'m> {
             inertia_inv,
             com,
             joints,
+            grounds,
+            modes: vec![RowMode::Holonomic; nrows],
             hold_names,
             nrows,
             body_rows,
@@ -325,7 +345,9 @@ impl<'m> BodyCoordinates<'m> {
 
     /// `Φ`, its ν-Jacobian rows and `γ` at the current poses.
     pub(super) fn constraints(&mut self) {
+        self.update_modes();
         constraints::evaluate(&self.joints, &self.poses, &mut self.phi, &mut self.g, &mut self.gamma);
+        self.apply_modes();
     }
 
     /// Adds `scale Gᵀ y` (the constraint wrenches of multipliers `y`) per
@@ -361,8 +383,11 @@ impl<'m> BodyCoordinates<'m> {
         }
     }
 
-    /// Forms and factors `A = G M⁻¹ Gᵀ`.
-    pub(super) fn factor_schur(&mut self) -> Result<(), SystemError> {
+    /// Forms and factors `A = G M⁻¹ Gᵀ` over the rows that constrain: an
+    /// open contact's rows, and a slipping one's tangents, read `λ = 0`,
+    /// or with `friction` `λ_t = c λ_n` (its force then acts in the normal
+    /// row's column: `A = G M⁻¹ Bᵀ`, `B_n = G_n + c G_t`).
+    pub(super) fn factor_schur(&mut self, friction: bool) -> Result<(), SystemError> {
         let a = &mut self.schur.a;
         a.fill(0.0);
         for (b, rows) in self.body_rows.iter().enumerate() {
@@ -374,6 +399,34 @@ impl<'m> BodyCoordinates<'m> {
                     let g2 = &self.g[r2][s2];
                     let lin = (g1[0] * g2[0] + g1[1] * g2[1] + g1[2] * g2[2]) / m;
                     a[(r1, r2)] += lin + w1[0] * g2[3] + w1[1] * g2[4] + w1[2] * g2[5];
+                }
+            }
+        }
+        // the closed contacts' rows regularised as the reduced
+        // formulation's (redundant rows: a foot's four sole points)
+        let diag = (0..self.nrows).fold(0.0f64, |d, r| d.max(a[(r, r)].abs()));
+        for r in 0..self.nrows {
+            match self.modes[r] {
+                RowMode::Holonomic => {}
+                RowMode::Velocity => a[(r, r)] += REGULARISATION * diag,
+                RowMode::Off => {
+                    a.row_mut(r).fill(0.0);
+                    a.column_mut(r).fill(0.0);
+                    a[(r, r)] = 1.0;
+                }
+                RowMode::Friction { normal, c } => {
+                    if friction {
+                        for i in 0..self.nrows {
+                            let t = a[(i, r)];
+                            a[(i, normal)] += c * t;
+                        }
+                    }
+                    a.row_mut(r).fill(0.0);
+                    a.column_mut(r).fill(0.0);
+                    a[(r, r)] = 1.0;
+                    if friction {
+                        a[(r, normal)] = -c;
+                    }
                 }
             }
         }
@@ -395,7 +448,7 @@ impl<'m> BodyCoordinates<'m> {
             nudot[6 * b..6 * b + 3].copy_from_slice(self.force[b].as_slice());
             nudot[6 * b + 3..6 * b + 6].copy_from_slice((self.moment[b] - gyro).as_slice());
         }
-        self.factor_schur()?;
+        self.factor_schur(true)?;
         // λ = A⁻¹ (G M⁻¹ (Q − c) + γ)
         let mut rhs = std::mem::take(&mut self.work);
         rhs[..6 * n].copy_from_slice(&nudot[..6 * n]);
@@ -403,6 +456,9 @@ impl<'m> BodyCoordinates<'m> {
         self.g_times(&rhs[..6 * n], lambda);
         for r in 0..self.nrows {
             lambda[r] += self.gamma[r];
+            if matches!(self.modes[r], RowMode::Friction { .. }) {
+                lambda[r] = 0.0;
+            }
         }
         self.work = rhs;
         self.schur.solve(lambda);
@@ -494,6 +550,12 @@ impl<'m> BodyCoordinates<'m> {
         }
         let mut lam = std::mem::take(&mut self.p_lambda);
         self.g_times(&self.p_nu, &mut lam);
+        // a slipping contact's tangential velocity is free
+        for (l, m) in lam.iter_mut().zip(&self.modes) {
+            if matches!(m, RowMode::Friction { .. }) {
+                *l = 0.0;
+            }
+        }
         self.p_lambda = lam;
         if self.p_lambda.iter().any(|x| x.abs() > 1e-14) {
             self.correction()?;
@@ -514,7 +576,7 @@ impl<'m> BodyCoordinates<'m> {
 
     /// `p_corr = −M⁻¹ Gᵀ A⁻¹ y` for constraint-space `y` (in `p_lambda`).
     pub(super) fn correction(&mut self) -> Result<(), SystemError> {
-        self.factor_schur()?;
+        self.factor_schur(false)?;
         self.schur.solve(&mut self.p_lambda);
         self.p_corr.iter_mut().for_each(|c| *c = 0.0);
         let (lam, mut corr) = (std::mem::take(&mut self.p_lambda), std::mem::take(&mut self.p_corr));
@@ -525,21 +587,30 @@ impl<'m> BodyCoordinates<'m> {
     }
 
     /// Handles an event of [`Self::events`] at state `(x, u)`: a body's
-    /// re-parameterisation or a joint bound engaged or released. Then every
-    /// body already past the switching threshold is re-parameterised too:
-    /// the integrator restarts here, and a function that starts below zero
-    /// would never signal its crossing.
-    pub(crate) fn handle_event(&mut self, hit: &crate::integrate::EventHit, x: &mut [f64], u: &mut [f64]) -> Handled {
+    /// re-parameterisation, a joint bound engaged or released, or a
+    /// contact's change (with rigid contacts, through the reduced
+    /// formulation: `super::ground`). Then every body already past the
+    /// switching threshold is re-parameterised too: the integrator restarts
+    /// here, and a function that starts below zero would never signal its
+    /// crossing.
+    pub(crate) fn handle_event(
+        &mut self,
+        hit: &crate::integrate::EventHit,
+        x: &mut [f64],
+        u: &mut [f64],
+    ) -> Result<Handled, SystemError> {
         let n = self.nbodies();
         let mut handled = Handled {
             limit: false,
             reparameterizations: 0,
             contacts: vec![],
             impacts: vec![],
-            others_unchanged: false,
+            others_unchanged: true,
             settled: false,
         };
-        if hit.index >= n {
+        if hit.index >= n && self.has_grounds() {
+            handled = self.contact_event(hit, x, u)?;
+        } else if hit.index >= n {
             if self.kinematics(x, u).is_ok() {
                 self.reduced();
             }
@@ -555,8 +626,8 @@ impl<'m> BodyCoordinates<'m> {
                 handled.reparameterizations += 1;
             }
         }
-        handled.others_unchanged = handled.reparameterizations == 0;
-        handled
+        handled.others_unchanged &= handled.reparameterizations == 0;
+        Ok(handled)
     }
 
     /// Re-parameterises body slot `b` with its best-conditioned sequence at

@@ -9,14 +9,20 @@
 //! Φ(x) = 0,   Φ_x u = 0                                 (position and velocity constraints)
 //! ```
 //!
-//! `λ` and `μ` are algebraic (index 2). The iteration matrix is taken by
+//! `λ` and `μ` are algebraic (index 2). A rigid contact's rows read as its
+//! status says (`super::ground`): an open one's `λ = μ = 0`, a closed
+//! one's `Φ_x u − c λ = 0` in place of `Φ = 0` and `μ = 0`, a slipping
+//! one's tangents Coulomb's `λ_t = c_f λ_n` and `μ = 0`. The iteration
+//! matrix is taken by
 //! finite differences grouped by the structure: a body's coordinates reach
 //! only its own equations, its tree neighbours' and the rows of the joints
 //! it takes part in (joint forces depending on other joints' states, e.g. a
 //! whole-body controller, are outside this pattern; the Newton iteration
 //! then converges more slowly but to the same solution).
 
+use super::constraints::RowMode;
 use super::coordinates::BodyCoordinates;
+use super::ground::COMPLIANCE;
 use crate::integrate::{DaeSystem, Sparsity, SystemError};
 use nalgebra::Vector3;
 
@@ -35,13 +41,16 @@ pub struct BodyDae<'m> {
     gt: Vec<f64>,
     nudot: Vec<f64>,
     nu: Vec<f64>,
+    /// Work space: the index-1 multipliers of the event functions.
+    lambda: Vec<f64>,
 }
 
 impl<'m> BodyDae<'m> {
     /// Wraps `body`.
     pub fn new(body: BodyCoordinates<'m>) -> Self {
         let n = body.nbodies();
-        BodyDae { body, gt: vec![0.0; 6 * n], nudot: vec![0.0; 6 * n], nu: vec![0.0; 6 * n] }
+        let m = body.nconstraints();
+        BodyDae { body, gt: vec![0.0; 6 * n], nudot: vec![0.0; 6 * n], nu: vec![0.0; 6 * n], lambda: vec![0.0; m] }
     }
 
     fn sizes(&self) -> (usize, usize) {
@@ -124,6 +133,15 @@ impl DaeSystem for BodyDae<'_> {
             self.nu[6 * b + 3..6 * b + 6].copy_from_slice(p.omega.as_slice());
         }
         body.g_times(&self.nu, &mut res[2 * n + m..]);
+        for (r, mode) in body.modes.iter().enumerate() {
+            let (pos, vel) = (2 * n + r, 2 * n + m + r);
+            match *mode {
+                RowMode::Holonomic => {}
+                RowMode::Velocity => (res[pos], res[vel]) = (res[vel] - COMPLIANCE * lam[r], mu[r]),
+                RowMode::Off => (res[pos], res[vel]) = (lam[r], mu[r]),
+                RowMode::Friction { normal, c } => (res[pos], res[vel]) = (lam[r] - c * lam[normal], mu[r]),
+            }
+        }
         Ok(())
     }
 
@@ -214,6 +232,23 @@ impl DaeSystem for BodyDae<'_> {
                 cols[2 * n + m + r] = bodies.iter().flat_map(|&b| kin(b)).collect();
             }
         }
+        // a rigid contact's rows also read their own multipliers (open,
+        // slipping), the normal's λ (friction) and the rates (sticking)
+        for g in &self.body.grounds {
+            let b = self.body.joints.iter().find(|j| j.row == g.row).map_or(0, |j| j.child);
+            for r in g.row..g.row + 3 {
+                cols[2 * n + r].push(2 * n + r);
+                cols[2 * n + m + r].push(2 * n + m + r);
+                cols[2 * n + g.row].push(2 * n + r);
+                for k in 0..6 {
+                    cols[n + 6 * b + k].push(2 * n + r);
+                }
+            }
+        }
+        for c in cols.iter_mut() {
+            c.sort_unstable();
+            c.dedup();
+        }
         Some(Sparsity::from_rows(cols, 2 * n + 2 * m))
     }
 
@@ -266,8 +301,21 @@ impl DaeSystem for BodyDae<'_> {
         }
     }
 
-    fn events(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
+    fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let (n, _) = self.sizes();
+        // the rigid contacts' functions read the forces the state needs, as
+        // the reduced formulation's do (the interpolated multipliers of a
+        // step can swing far from them); a state where they cannot be
+        // solved keeps the last
+        if self.body.has_grounds() {
+            let mut lambda = std::mem::take(&mut self.lambda);
+            if self.body.evaluate(t, &y[..n], &y[n..2 * n]).is_ok()
+                && self.body.accelerations(&mut self.nudot, &mut lambda).is_ok()
+            {
+                self.body.set_ground_reactions(&lambda);
+            }
+            self.lambda = lambda;
+        }
         self.body.events(&y[..n], &y[n..2 * n], g)
     }
 }

@@ -17,7 +17,9 @@
 //! The tests check this against the literal Lagrange derivative of `T_i`.
 //!
 //! The constraints come from the same [`Model`](crate::model::Model) as the reduced
-//! formulation (`constraints`), with the handholds as joints to the world, the 6-dof spring joints and every other
+//! formulation (`constraints`), with the handholds as joints to the world
+//! and the rigid contacts as rows whose force follows their status
+//! (`ground`), the 6-dof spring joints and every other
 //! joint force act as applied wrenches computed from the joint coordinates
 //! the bodies' poses imply (the same [`JointForces`](crate::sim::JointForces) as the reduced
 //! formulation), the contacts' forces act on the bodies they touch (so
@@ -44,6 +46,7 @@
 mod constraints;
 mod coordinates;
 mod dae;
+mod ground;
 mod ode;
 pub mod orientation;
 mod reactions;

@@ -61,7 +61,15 @@ impl MechanicalSystem for BodyOde<'_> {
         self.body.event_count()
     }
 
-    fn events(&mut self, _t: f64, x: &[f64], u: &[f64], g: &mut [f64]) {
+    fn events(&mut self, t: f64, x: &[f64], u: &[f64], g: &mut [f64]) {
+        // the rigid contacts' functions read the forces solved at (t, x, u);
+        // a state where they cannot be solved keeps the last
+        if self.body.has_grounds()
+            && self.body.evaluate(t, x, u).is_ok()
+            && self.body.accelerations(&mut self.nudot, &mut self.lambda).is_ok()
+        {
+            self.body.set_ground_reactions(&self.lambda);
+        }
         self.body.events(x, u, g)
     }
 }

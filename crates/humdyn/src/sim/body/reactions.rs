@@ -6,7 +6,8 @@
 //! joint through `S (SᵀS)⁻¹`) they make what the parent exerts on the
 //! child, the same quantity as the reduced formulation's Newton–Euler
 //! joint wrench (paper 000 eq 8). A handhold's rows give the force and
-//! moment its grip takes likewise.
+//! moment its grip takes likewise, a rigid contact's the force its touch
+//! point takes.
 
 use super::BodyCoordinates;
 use crate::contact::HoldReaction;
@@ -28,7 +29,8 @@ impl BodyCoordinates<'_> {
             // each handhold's grip: the force and moment its rows put on
             // the holding body (world; the moment of a revolute grip's
             // turning rows), for the recording
-            for (h, j) in self.joints[nb..].iter().enumerate() {
+            let holds = nb..nb + self.hold_names.len();
+            for (h, j) in self.joints[holds].iter().enumerate() {
                 let pose = &self.poses[j.child];
                 let (mut force, mut body_moment) = (Vector3::zeros(), Vector3::zeros());
                 for (k, r) in j.rows().enumerate() {
@@ -44,6 +46,8 @@ impl BodyCoordinates<'_> {
                     c.set_hold_reaction(h, HoldReaction { force, moment });
                 }
             }
+            // each rigid contact's force on its body
+            self.set_ground_reactions(&lambda);
             for j in &self.joints[..nb] {
                 let b = j.child;
                 let pose = &self.poses[b];

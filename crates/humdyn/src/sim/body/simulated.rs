@@ -1,7 +1,7 @@
 //! Both body-coordinate forms as the driver's [`Simulated`] systems.
 
 use super::{BodyDae, BodyOde};
-use crate::integrate::{DaeSystem, EventHit, SystemError};
+use crate::integrate::{DaeSystem, EventHit, IntegrateError, SystemError};
 use crate::model::Model;
 use crate::sim::error::SimError;
 use crate::sim::events::Handled;
@@ -33,10 +33,14 @@ macro_rules! simulated_body_form {
                 self.body.from_reduced(q, v, x, &mut rest[..n])?;
                 // onto the constraints (the joints hold by construction; a
                 // handhold's grip may not, nor its velocity: the smallest
-                // change of kinetic energy, as the reduced formulation's)
-                self.body
-                    .project(x, &mut rest[..n])
-                    .map_err(|e| SimError::Environment(format!("the start state: {}", e.message())))?;
+                // change of kinetic energy, as the reduced formulation's),
+                // the rigid contacts settled as the reduced formulation
+                // settles them
+                let start = |e: SystemError| SimError::Environment(format!("the start state: {}", e.message()));
+                if self.body.has_grounds() {
+                    self.body.settle_start(x, &mut rest[..n]).map_err(start)?;
+                }
+                self.body.project(x, &mut rest[..n]).map_err(start)?;
                 Ok(y)
             }
 
@@ -48,7 +52,10 @@ macro_rules! simulated_body_form {
             fn event(&mut self, hit: &EventHit, y: &mut [f64]) -> Result<Handled, SimError> {
                 let n = 6 * self.body.nbodies();
                 let (x, rest) = y.split_at_mut(n);
-                Ok(self.body.handle_event(hit, x, &mut rest[..n]))
+                self.body.handle_event(hit, x, &mut rest[..n]).map_err(|e| SimError::Integration {
+                    t: hit.t,
+                    error: IntegrateError::System { t: hit.t, message: e.message().to_string() },
+                })
             }
 
             fn joint_reactions(
