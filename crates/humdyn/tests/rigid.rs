@@ -530,7 +530,7 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
         let mut v0 = vec![0.0; model.nv()];
         let down = r.inverse() * Vector3::new(0.3, 0.0, -1.5);
         v0[3..6].copy_from_slice(down.as_slice());
-        let settings = Settings { formulation, integrator: IntegratorKind::Bdf, ..rk45(0.4, 1e-8, 100.0) };
+        let settings = Settings { formulation, integrator: IntegratorKind::Bdf, ..rk45(0.4, 1e-9, 100.0) };
         let out = simulate(&model, forces, &settings, &q0, &v0, &mut |_| {})
             .unwrap_or_else(|err| panic!("{formulation:?} e = {e}: {err}"));
         assert!(out.impacts.len() >= 2, "e = {e}: {} impacts", out.impacts.len());
@@ -594,7 +594,7 @@ fn a_human_landing_on_rigid_ground_takes_impulses_equal_to_its_momentum_change()
             ri.len(),
             rc.len()
         );
-        assert!(dt < 1e-6 && dp < 1e-4 && dtc < 1e-5 && dz < 1e-5, "e = {e}: {dt} s, {dp}, {dtc} s, {dz} m");
+        assert!(dt < 1e-6 && dp < 1e-4 && dtc < 1e-6 && dz < 1e-6, "e = {e}: {dt} s, {dp}, {dtc} s, {dz} m");
     }
 }
 
