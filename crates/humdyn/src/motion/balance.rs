@@ -39,11 +39,11 @@
 //! hips and knees only. [`PASSES`] passes.
 //!
 //! Sideways only: a leg bears a few centimetres of sideways root travel
-//! with a few degrees of hip ab/adduction, but moving the root fore and
-//! aft asks the trailing leg of a double support to reach further back
-//! than its straight knee allows (with both axes, the Gait10dof walk's
-//! feet rose 2.8 cm off the ground and its knee moment peaked at 2.4
-//! N·m/kg, against 0.5 cm and 1.1 sideways only).
+//! with a few degrees of hip ab/adduction, but fore and aft the point the
+//! motion lacks lies about the heel strike, ahead of the trailing toes
+//! before the new heel is down, where no offset the feet allow brings it
+//! (with both axes the walk's root residual rose from 0.48 to 0.84
+//! N·m/kg).
 
 use super::MotionError;
 use super::filter::{butterworth_zero_phase, filtfilt};
