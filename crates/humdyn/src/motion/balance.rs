@@ -42,7 +42,7 @@
 //! with a few degrees of hip ab/adduction, but fore and aft the point the
 //! motion lacks lies about the heel strike, ahead of the trailing toes
 //! before the new heel is down, where no offset the feet allow brings it
-//! (with both axes the walk's root residual rose from 0.48 to 0.84
+//! (with both axes the walk's root residual rose from 0.48 to 1.01
 //! N·m/kg).
 
 use super::MotionError;

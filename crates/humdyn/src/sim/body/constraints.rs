@@ -87,6 +87,8 @@ impl Primitive {
 /// world, as [`build`] takes it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct GroundContact {
+    /// The contact's index in the environment.
+    pub(crate) contact: usize,
     /// The model body the shape is on.
     pub(crate) body: usize,
     /// The shape's centre in the body frame, m.
@@ -358,21 +360,22 @@ pub(crate) enum RowMode {
 /// A rigid contact's rows in the DAE.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Ground {
-    /// The contact's index in the environment.
-    pub(crate) contact: usize,
     /// Its first row (the normal; the tangents follow).
     pub(crate) row: usize,
-    /// The rows' world directions: the normal, the two tangents.
-    pub(crate) dirs: [Vector3<f64>; 3],
-    /// The shape's centre from the body's mass centre (body frame), m.
-    pub(crate) arm: Vector3<f64>,
-    /// The sphere's radius (0 for a point), m.
-    pub(crate) radius: f64,
+    /// The contact.
+    pub(crate) at: GroundContact,
 }
 
-/// The rigid contacts of `env` as ground rows, in contact order with
-/// their contact indices; refuses one the rows cannot express.
-pub(crate) fn ground_contacts(model: &Model, env: &Environment) -> Result<Vec<(usize, GroundContact)>, BodyError> {
+impl Ground {
+    /// The body slot the contact's shape is on.
+    pub(crate) fn slot(&self) -> usize {
+        self.at.body - 1
+    }
+}
+
+/// The rigid contacts of `env` as ground rows, in contact order; refuses
+/// one the rows cannot express.
+pub(crate) fn ground_contacts(model: &Model, env: &Environment) -> Result<Vec<GroundContact>, BodyError> {
     let mut out = vec![];
     for (k, c) in env.contacts.iter().enumerate().filter(|(_, c)| c.law.rigid().is_some()) {
         let s = &env.surfaces[c.surface];
@@ -393,16 +396,14 @@ pub(crate) fn ground_contacts(model: &Model, env: &Environment) -> Result<Vec<(u
             return Err(refuse(format!("on surface `{}`, which is not a plane", s.name)));
         }
         let rot = s.placement.rot;
-        out.push((
-            k,
-            GroundContact {
-                body: c.body,
-                centre: c.placement.trans,
-                radius,
-                dirs: [rot.column(2).into_owned(), rot.column(0).into_owned(), rot.column(1).into_owned()],
-                origin: s.placement.trans,
-            },
-        ));
+        out.push(GroundContact {
+            contact: k,
+            body: c.body,
+            centre: c.placement.trans,
+            radius,
+            dirs: [rot.column(2).into_owned(), rot.column(0).into_owned(), rot.column(1).into_owned()],
+            origin: s.placement.trans,
+        });
     }
     Ok(out)
 }

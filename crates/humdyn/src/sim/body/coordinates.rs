@@ -108,20 +108,9 @@ impl<'m> BodyCoordinates<'m> {
             None => (vec![], vec![]),
         };
         let hold_names = holds.iter().map(|h| h.name.clone()).collect();
-        let contacts: Vec<_> = rigid.iter().map(|(_, g)| *g).collect();
-        let (joints, nrows) = constraints::build(model, &holds, &contacts);
+        let (joints, nrows) = constraints::build(model, &holds, &rigid);
         let first = nrows - 3 * rigid.len();
-        let grounds = rigid
-            .iter()
-            .enumerate()
-            .map(|(i, (k, g))| Ground {
-                contact: *k,
-                row: first + 3 * i,
-                dirs: g.dirs,
-                arm: g.centre - model.inertias()[g.body].com(),
-                radius: g.radius,
-            })
-            .collect();
+        let grounds = rigid.iter().enumerate().map(|(i, &at)| Ground { row: first + 3 * i, at }).collect();
         let mut body_rows = vec![vec![]; n];
         for j in &joints {
             let rows: usize = j.primitives.iter().map(constraints::Primitive::rows).sum();

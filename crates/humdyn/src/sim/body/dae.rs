@@ -235,7 +235,7 @@ impl DaeSystem for BodyDae<'_> {
         // a rigid contact's rows also read their own multipliers (open,
         // slipping), the normal's λ (friction) and the rates (sticking)
         for g in &self.body.grounds {
-            let b = self.body.joints.iter().find(|j| j.row == g.row).map_or(0, |j| j.child);
+            let b = g.slot();
             for r in g.row..g.row + 3 {
                 cols[2 * n + r].push(2 * n + r);
                 cols[2 * n + m + r].push(2 * n + m + r);

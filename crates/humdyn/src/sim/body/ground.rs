@@ -50,23 +50,24 @@ impl BodyCoordinates<'_> {
         let env = contacts.environment();
         for g in &self.grounds {
             let r = g.row;
-            self.modes[r..r + 3].copy_from_slice(&match contacts.status()[g.contact] {
+            self.modes[r..r + 3].copy_from_slice(&match contacts.status()[g.at.contact] {
                 ContactStatus::Open => [RowMode::Off; 3],
                 ContactStatus::Stick { .. } => [RowMode::Velocity; 3],
                 ContactStatus::Slip { direction } => {
                     // against the slip as it goes now, regularised so that
                     // it cannot turn before the stop's event (at
                     // −RIGID_SPEED_MARGIN along the first direction)
-                    let b = self.joints.iter().find(|j| j.row == r).map_or(0, |j| j.child);
+                    let b = g.slot();
                     let pose = &self.poses[b];
-                    let n = g.dirs[0];
+                    let n = g.at.dirs[0];
                     // the body's material point at the touch
-                    let w = pose.point(&g.arm).1 - (pose.rot * pose.omega).cross(&n) * g.radius;
+                    let arm = g.at.centre - self.com[b];
+                    let w = pose.point(&arm).1 - (pose.rot * pose.omega).cross(&n) * g.at.radius;
                     let vt = w - n * w.dot(&n);
                     let u = (vt + direction * (2.0 * RIGID_SPEED_MARGIN)).try_normalize(0.0).unwrap_or(direction);
-                    let f = env.contacts[g.contact].law.friction();
+                    let f = env.contacts[g.at.contact].law.friction();
                     let c = |t: &Vector3<f64>| RowMode::Friction { normal: r, c: -f * u.dot(t) };
-                    [RowMode::Velocity, c(&g.dirs[1]), c(&g.dirs[2])]
+                    [RowMode::Velocity, c(&g.at.dirs[1]), c(&g.at.dirs[2])]
                 }
             });
         }
@@ -89,8 +90,8 @@ impl BodyCoordinates<'_> {
     pub(crate) fn set_ground_reactions(&mut self, lambda: &[f64]) {
         let Some(contacts) = self.forces.contacts.as_mut() else { return };
         for g in &self.grounds {
-            let force = (0..3).fold(Vector3::zeros(), |f, i| f - g.dirs[i] * lambda[g.row + i]);
-            contacts.set_rigid_reaction(g.contact, force);
+            let force = (0..3).fold(Vector3::zeros(), |f, i| f - g.at.dirs[i] * lambda[g.row + i]);
+            contacts.set_rigid_reaction(g.at.contact, force);
         }
     }
 
